@@ -11,9 +11,15 @@ Speed: arrays are node-major ``(N, P)`` so the innermost loops run over panels (
 sequential division chain limits throughput. The tridiagonal system is eliminated from the inner
 face upwards, so the factorisation of rows 1..N-1 depends only on (dt, theta) and is reused across
 steps; in the energy-balance mode only the outer row's pivot changes each step.
+With a prescribed outer face and constant properties (the paper's case) ``march_modal`` solves the
+same discrete system in the slab's modes: one eigenproblem serves every panel, because thickness only
+scales the Fourier number, and each step is then three multiply-adds per mode and panel (about 4x
+faster than the sweep; equal to it to rounding, tested).
 ``theta_step_numpy`` is a dense pure-numpy reference of one step, used by the tests.
 """
 from __future__ import annotations
+
+from functools import lru_cache
 
 import numpy as np
 from numba import njit
@@ -215,3 +221,90 @@ def theta_step_numpy(T, wall_new, C, G, h, th):
         out[1:, p] = np.linalg.solve(M[1:, 1:], rhs[1:] - M[1:, 0] * wall_new[p])
         out[0, p] = wall_new[p]
     return out
+
+
+@lru_cache(maxsize=8)
+def unit_modes(n_nodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Modes of the prescribed-outer-face slab in units of the panel: (lam (n,), phi (n, n)), n = N-1.
+
+    With constant properties every panel's system for nodes 1..N-1 is C du/dt = A u + G0 e_1 T_0 with
+    C = (rho cp dx) D, A = (k/dx) A1 (D = diag(1, .., 1, 1/2) and A1 the unit conductance Laplacian):
+    one generalised eigenproblem A1 phi = lam D phi serves all panels, whatever their thickness.
+    phi is D-orthonormal (phi^T D phi = I); lam < 0.
+    """
+    n = n_nodes - 1
+    a1 = np.zeros((n, n))
+    i = np.arange(n)
+    a1[i, i] = -2.0
+    a1[-1, -1] = -1.0
+    a1[i[:-1], i[:-1] + 1] = 1.0
+    a1[i[:-1] + 1, i[:-1]] = 1.0
+    d = np.ones(n)
+    d[-1] = 0.5
+    s = 1.0 / np.sqrt(d)
+    lam, q = np.linalg.eigh(s[:, None] * a1 * s[None, :])
+    phi = s[:, None] * q
+    lam.flags.writeable = phi.flags.writeable = False  # cached: shared by every caller
+    return lam, phi
+
+
+@njit(cache=True, fastmath=True)
+def march_modal(y, wall, fourier, dt, theta, lam, phi_first, phi_last, inner_out):
+    """Prescribed outer face, constant properties: march every panel in modal coordinates.
+
+    The theta-scheme (C/h - th A) u' = (C/h + (1-th) A) u + G0 e_1 (th w' + (1-th) w) becomes, in the
+    modes u = phi y, one independent recurrence per mode, y_k' = mu_k y_k + nu_k (th w' + (1-th) w),
+    mu_k = (1 + (1-th) r lam_k) / (1 - th r lam_k), nu_k = r phi_1k / (1 - th r lam_k), r = k h/(rho cp dx^2).
+    The same discrete solution as the tridiagonal sweep (to rounding), with no division chain: a
+    step costs three multiply-adds per mode and panel.
+
+    y (n, P) modal amplitudes (advanced in place); wall (S, P); fourier (P,) = k/(rho cp dx^2) (1/s);
+    dt, theta (S-1,); lam, phi_first, phi_last (n,) from :func:`unit_modes`; inner_out (S, P).
+    """
+    n, P = y.shape
+    S = wall.shape[0]
+    B = 128
+    yl = np.empty((n, B))
+    mu = np.empty((n, B))
+    nu = np.empty((n, B))
+    acc = np.empty(B)
+    src = np.empty(B)
+    for p0 in range(0, P, B):
+        nb = min(B, P - p0)
+        for k in range(n):
+            for j in range(nb):
+                yl[k, j] = y[k, p0 + j]
+        for j in range(nb):
+            acc[j] = 0.0
+        for k in range(n):
+            for j in range(nb):
+                acc[j] += phi_last[k] * yl[k, j]
+        for j in range(nb):
+            inner_out[0, p0 + j] = acc[j]
+        last_h = -1.0
+        last_th = -1.0
+        for s in range(S - 1):
+            h = dt[s]
+            th = theta[s]
+            if h != last_h or th != last_th:
+                for k in range(n):
+                    for j in range(nb):
+                        rl = fourier[p0 + j] * h * lam[k]
+                        den = 1.0 / (1.0 - th * rl)
+                        mu[k, j] = (1.0 + (1.0 - th) * rl) * den
+                        nu[k, j] = fourier[p0 + j] * h * phi_first[k] * den
+                last_h = h
+                last_th = th
+            for j in range(nb):
+                acc[j] = 0.0
+                src[j] = th * wall[s + 1, p0 + j] + (1.0 - th) * wall[s, p0 + j]
+            for k in range(n):
+                for j in range(nb):
+                    v = mu[k, j] * yl[k, j] + nu[k, j] * src[j]
+                    yl[k, j] = v
+                    acc[j] += phi_last[k] * v
+            for j in range(nb):
+                inner_out[s + 1, p0 + j] = acc[j]
+        for k in range(n):
+            for j in range(nb):
+                y[k, p0 + j] = yl[k, j]

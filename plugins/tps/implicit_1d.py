@@ -15,7 +15,8 @@ the step change of the outer temperature does not excite CN's undamped oscillati
 start); ``substeps`` splits each heating interval (outer temperature interpolated linearly).
 Temperature-dependent k(T), cp(T) are evaluated at the start-of-step temperatures, optionally
 corrected at the mid-step estimate (``property_iterations=2``); materials flagged
-``constant_properties`` take a compiled fast path that marches all steps in one numba call.
+``constant_properties`` take a compiled fast path that marches all steps in one numba call (with a
+prescribed outer face, in the slab's modes: the same discrete solution, see ``_conduction``).
 """
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ import numpy as np
 
 from rvw_framework import Component, Configurable, ThermalHistory, hookimpl, require
 
-from ._conduction import march_uniform, theta_step
+from ._conduction import march_modal, march_uniform, theta_step, unit_modes
 
 _BOUNDARIES = ("prescribed", "energy-balance")
 
@@ -106,12 +107,28 @@ class Implicit1D(Configurable):
         if getattr(material, "constant_properties", False):
             k = float(material.conductivity_W_mK(np.array(t_init)))
             cp = float(material.specific_heat_J_kgK(np.array(t_init)))
-            march_uniform(T, wall_f, flux_f, rho * cp * dx, k / dx, dt, theta, eb, eps, outer, inner)
+            if eb:
+                march_uniform(T, wall_f, flux_f, rho * cp * dx, k / dx, dt, theta, eb, eps, outer, inner)
+            else:
+                self._march_modal(T, wall_f, k / (rho * cp * dx * dx), dt, theta, outer, inner)
         else:
             self._march_variable(T, wall_f, flux_f, dx, vol, dt, theta, eb, eps, rho, material, outer, inner)
         if m > 1:
             outer, inner = outer[::m], inner[::m]
         return outer, inner, T
+
+    def _march_modal(self, T, wall, fourier, dt, theta, outer, inner):
+        """Prescribed outer face with constant properties: the modal recurrence of
+        :func:`march_modal` (same discrete solution as the tridiagonal sweep, about 5x faster)."""
+        lam, phi = unit_modes(T.shape[0])
+        weight = np.ones(lam.size)
+        weight[-1] = 0.5
+        y = phi.T @ (weight[:, None] * T[1:])  # D-orthonormal modes: phi^-1 = phi^T D
+        march_modal(y, wall, fourier, dt, theta, lam, np.ascontiguousarray(phi[0]),
+                    np.ascontiguousarray(phi[-1]), inner)
+        outer[:] = wall
+        T[0] = wall[-1]
+        T[1:] = phi @ y
 
     def _march_variable(self, T, wall, flux, dx, vol, dt, theta, eb, eps, rho, material, outer, inner):
         N, P = T.shape

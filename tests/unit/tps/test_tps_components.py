@@ -6,7 +6,7 @@ import pytest
 
 import rvw_framework as rvw
 from rvw_framework import OptionError, PanelMesh, Vehicle
-from rvw_plugins.tps._conduction import theta_step, theta_step_numpy
+from rvw_plugins.tps._conduction import march_modal, march_uniform, theta_step, theta_step_numpy, unit_modes
 
 SIGMA = 5.670374419e-8
 
@@ -91,6 +91,33 @@ def test_kernel_matches_dense_numpy_reference():
         got = T.copy()
         theta_step(got, wall, np.zeros(P), np.zeros(P), C, G, 3.0, th, False, 0.9)
         assert np.allclose(got, ref, rtol=1e-12, atol=1e-9)
+
+
+def test_modal_march_equals_tridiagonal_sweep():
+    """The prescribed-face fast path (modal recurrence) against the tridiagonal theta-scheme sweep:
+    the same discrete system, so equal to rounding, with a damped start, a step-size change and
+    more panels than one kernel block."""
+    rng = np.random.default_rng(7)
+    N, P = 12, 300
+    lam, phi = unit_modes(N)
+    weight = np.r_[np.ones(N - 2), 0.5]
+    assert np.allclose(phi.T @ (weight[:, None] * phi), np.eye(N - 1), atol=1e-12) and np.all(lam < 0)
+    times = np.r_[np.arange(0.0, 600.0, 10.0), 603.0, 620.0]
+    S = times.size
+    wall = np.ascontiguousarray(285.0 + rng.uniform(0, 1500, P) * np.sin(np.pi * times / times[-1])[:, None])
+    dx = rng.uniform(0.005, 0.1, P) / (N - 1)
+    rho_cp, k = 144.0 * 628.0, 0.0476
+    dt = np.diff(times)
+    theta = np.full(S - 1, 0.5)
+    theta[:2] = 1.0
+    T0 = rng.uniform(285.0, 400.0, (N, P))
+    ref_T, ref_out, ref_in = T0.copy(), np.empty((S, P)), np.empty((S, P))
+    march_uniform(ref_T, wall, np.zeros((S, P)), rho_cp * dx, k / dx, dt, theta, False, 0.9, ref_out, ref_in)
+    y = phi.T @ (weight[:, None] * T0[1:])
+    inner = np.empty((S, P))
+    march_modal(y, wall, k / (rho_cp * dx * dx), dt, theta, lam, phi[0].copy(), phi[-1].copy(), inner)
+    assert np.abs(inner - ref_in).max() < 1e-8
+    assert np.abs(phi @ y - ref_T[1:]).max() < 1e-8
 
 
 def test_variable_property_path_equals_constant_path_for_constant_table():
