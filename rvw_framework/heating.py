@@ -122,7 +122,6 @@ class HeatingModel(Configurable):
         times = heating_times(flight, self.time_step_s, self.end)
         flow, alpha = resample_flight(flight, times)
         mesh = vehicle.mesh
-        sin_phi = body_angle_sine(mesh.normals, alpha)                       # (T, P)
         alpha_split = (aero_table.cp_alpha_rad if aero_table is not None and aero_table.cp_alpha_rad is not None
                        else float(alpha[0]))
         region = split_regions(mesh.normals, alpha_split, np.radians(self.stagnation_angle_deg))
@@ -143,10 +142,10 @@ class HeatingModel(Configurable):
             idx = np.flatnonzero((region == code) if part is None else (region == code) & part)
             if idx.size == 0 or T == 0:
                 continue
-            s_region = np.take(sin_phi, idx, axis=1)  # C order (sin_phi[:, idx] would be F order)
+            s_region = body_angle_sine(mesh.normals[idx], alpha)  # (T, P_r), C order
             # one nose radius for the region: a (1, 1) array keeps per-time factors (T, 1) in the correlations
-            site = HeatingSite(nose_radius_m=np.full((1, 1), rn), body_angle_rad=np.arcsin(s_region),
-                               running_length_m=x[None, idx], sin_body_angle=s_region)
+            site = HeatingSite(nose_radius_m=np.full((1, 1), rn), running_length_m=x[None, idx],
+                               sin_body_angle=s_region)
             cap = self.stagnation if (code == WINDWARD and self.nose_treatment == "cap") else None
             envelope = self.leeward if (code == WINDWARD and part is shallow) else None
             t_r, q_r = self._equilibrium(corr, cap, envelope, flow, site, emissivity, (T, idx.size))

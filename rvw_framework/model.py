@@ -66,7 +66,6 @@ class FlowState:
     mach: FloatArray
 
 
-@dataclass(frozen=True)
 class HeatingSite:
     """Local geometry a heating correlation needs; arrays broadcast (typically shape ``(1, P)``).
 
@@ -74,20 +73,50 @@ class HeatingSite:
     leading-edge radius for leading-edge panels). body_angle_rad: local inclination phi of the surface
     to the free stream (pi/2 at a stagnation point, 0 for a surface parallel to the flow).
     running_length_m: distance along the surface from the stagnation point (> 0).
+    sin_body_angle: sin(phi) when the caller has it (the heating model does). Give either angle form:
+    the other is derived on first use only, because most correlations need just the sine and an
+    arcsin over every panel and time costs as much as a correlation. Immutable.
     """
 
-    nose_radius_m: FloatArray
-    body_angle_rad: FloatArray
-    running_length_m: FloatArray
-    #: sin(body_angle_rad) when the caller has it (the heating model does), so correlations need not
-    #: recompute it; None otherwise. Correlations use :meth:`sin_body_angle_or_computed`.
-    sin_body_angle: FloatArray | None = None
+    __slots__ = ("nose_radius_m", "running_length_m", "_phi", "_sin")
+
+    def __init__(self, nose_radius_m: FloatArray, body_angle_rad: FloatArray | None = None,
+                 running_length_m: FloatArray | None = None, sin_body_angle: FloatArray | None = None):
+        if running_length_m is None:
+            raise TypeError("HeatingSite needs running_length_m")
+        if body_angle_rad is None and sin_body_angle is None:
+            raise TypeError("HeatingSite needs body_angle_rad or sin_body_angle")
+        for name, value in (("nose_radius_m", nose_radius_m), ("running_length_m", running_length_m),
+                            ("_phi", body_angle_rad), ("_sin", sin_body_angle)):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name: str, value) -> None:
+        raise AttributeError(f"HeatingSite is immutable (cannot set {name})")
+
+    @property
+    def body_angle_rad(self) -> FloatArray:
+        """phi (rad); from arcsin(sin_body_angle) when only the sine was given."""
+        if self._phi is None:
+            object.__setattr__(self, "_phi", np.arcsin(np.clip(self._sin, -1.0, 1.0)))
+        return self._phi
+
+    @property
+    def sin_body_angle(self) -> FloatArray | None:
+        """sin(phi) as the caller gave it, or None (use :meth:`sin_body_angle_or_computed`)."""
+        return self._sin
 
     def sin_body_angle_or_computed(self) -> FloatArray:
         """sin(phi), phi clipped to [0, pi/2] (a surface turned away from the flow gets 0)."""
-        if self.sin_body_angle is not None:
-            return np.clip(self.sin_body_angle, 0.0, 1.0)
-        return np.sin(np.clip(np.asarray(self.body_angle_rad, dtype=float), 0.0, 0.5 * np.pi))
+        if self._sin is not None:
+            return np.clip(self._sin, 0.0, 1.0)
+        return np.sin(np.clip(np.asarray(self._phi, dtype=float), 0.0, 0.5 * np.pi))
+
+    def __repr__(self) -> str:
+        shapes = {k: np.shape(v) for k, v in (("nose_radius_m", self.nose_radius_m),
+                                              ("running_length_m", self.running_length_m),
+                                              ("body_angle_rad", self._phi), ("sin_body_angle", self._sin))
+                  if v is not None}
+        return f"HeatingSite({shapes})"
 
 
 # --------------------------------------------------------------------------------------------
