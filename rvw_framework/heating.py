@@ -377,7 +377,9 @@ def linear_radiative_equilibrium(q0, slope, q0_cap, slope_cap, emissivity: float
     has_cap = q0_cap is not None
     args = [full(q0), full(slope)]
     args += [full(q0_cap), full(slope_cap)] if has_cap else [args[0], args[1]]
-    t, q = _linear_equilibrium_kernel(*args, has_cap, es, float(floor_K))
+    # a cap that varies only with time (the stagnation point's) has one root per time, not per panel
+    cap_per_time = has_cap and shape[1] > 0 and all(a.strides[1] == 0 for a in args[2:])
+    t, q = _linear_equilibrium_kernel(*args, has_cap, cap_per_time, es, float(floor_K))
     return t, q
 
 
@@ -440,13 +442,15 @@ def _row(a, i, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
-def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, es, floor):  # pragma: no cover - compiled
+def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, cap_per_time, es, floor):  # pragma: no cover - compiled
     """Row by row (one time at a time), so every temporary stays in cache and broadcast inputs
-    (a per-time cap, stride 0 across panels) are never expanded in memory."""
+    (a per-time cap, stride 0 across panels) are never expanded in memory; such a cap is solved
+    once per row."""
     n_t, n_p = q0_2d.shape
     t_out = np.empty((n_t, n_p))
     q_out = np.empty((n_t, n_p))
     q0, s, q0c, sc = np.empty(n_p), np.empty(n_p), np.empty(n_p), np.empty(n_p)
+    tc_fast = np.empty(n_p)
     f2 = floor * floor
     for r in range(n_t):
         _row(q0_2d, r, q0)
@@ -455,7 +459,12 @@ def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, es, floor): 
         if has_cap:
             _row(q0c_2d, r, q0c)
             _row(sc_2d, r, sc)
-            tc_fast = _newton_from_above(q0c, sc, es, floor, 8)
+            if cap_per_time:
+                tc_row = _linear_root(q0c[0], sc[0], es, floor)
+                for i in range(n_p):
+                    tc_fast[i] = tc_row
+            else:
+                tc_fast = _newton_from_above(q0c, sc, es, floor, 8)
         for i in range(n_p):
             t = _checked(t_fast[i], q0[i], s[i], es, floor, f2)
             q = max(q0[i] + s[i] * t, 0.0)
