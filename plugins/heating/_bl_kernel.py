@@ -18,19 +18,30 @@ def _flux(F, a, b, taw, S, t):  # pragma: no cover - compiled
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def _newton_row(F, a, b, taw, S, es, lo, hi, t):  # pragma: no cover - compiled
-    """Fixed-count Newton (analytic derivative), clamped to [lo, hi]; vectorisable over the row."""
-    for _ in range(8):
-        for j in range(t.size):
-            tj = t[j]
-            ts = max(a + b * tj, 1.0)
-            h = np.sqrt(np.sqrt(ts) / (ts + S))
-            dh = h * (0.25 / ts - 0.5 / (ts + S))
-            d = taw - tj
-            g = F[j] * h * d - es * tj * tj * tj * tj
-            dg = F[j] * (b * dh * d - h) - 4.0 * es * tj * tj * tj
-            tn = tj - g / dg
-            t[j] = min(max(tn, lo[j]), hi[j])
+def _newton_sweep(F, a, b, taw, S, es, lo, hi, t):  # pragma: no cover - compiled
+    """One Newton step (analytic derivative) per element, clamped to [lo, hi]; branch-free (SIMD)."""
+    for j in range(t.size):
+        tj = t[j]
+        ts = max(a + b * tj, 1.0)
+        h = np.sqrt(np.sqrt(ts) / (ts + S))
+        dh = h * (0.25 / ts - 0.5 / (ts + S))
+        d = taw - tj
+        g = F[j] * h * d - es * tj * tj * tj * tj
+        dg = F[j] * (b * dh * d - h) - 4.0 * es * tj * tj * tj
+        t[j] = min(max(tj - g / dg, lo[j]), hi[j])
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _newton_row(F, a, b, taw, S, es, lo, hi, t, prev):  # pragma: no cover - compiled
+    """At most 8 Newton sweeps over the row from the upper bound; from the fourth on, stop once no
+    element moved by more than 1e-12 of the floor (``lo``). The test is a separate loop so the
+    sweep itself stays vectorised (a reduction inside it would not be)."""
+    for k in range(8):
+        if k >= 3:
+            prev[:] = t
+        _newton_sweep(F, a, b, taw, S, es, lo, hi, t)
+        if k >= 3 and np.max(np.abs(t - prev)) <= 1e-12 * lo[0]:
+            return
 
 
 @njit(cache=True, error_model="numpy")
@@ -65,21 +76,25 @@ def bl_equilibrium(F2, a1, b, taw1, S, es, floor, tol):  # pragma: no cover - co
     lo = np.empty(n_p)
     hi = np.empty(n_p)
     t = np.empty(n_p)
+    prev = np.empty(n_p)
+    q_floor = np.empty(n_p)
     for r in range(n_t):
         a, taw = a1[r], taw1[r]
+        # at the floor, T* and so h(T*) are the same for every panel of the row
+        ts = max(a + b * floor, 1.0)
+        drive_floor = np.sqrt(np.sqrt(ts) / (ts + S)) * (taw - floor)
         for j in range(n_p):
             v = F2[r, j]
             F[j] = v if np.isfinite(v) and v > 0.0 else 0.0
-            q_floor = _flux(F[j], a, b, taw, S, floor)
+            q_floor[j] = max(F[j] * drive_floor, 0.0)
             lo[j] = floor
-            hi[j] = max(min(np.sqrt(np.sqrt(q_floor / es)), taw), floor)
+            hi[j] = max(min(np.sqrt(np.sqrt(q_floor[j] / es)), taw), floor)
             t[j] = hi[j]
-        _newton_row(F, a, b, taw, S, es, lo, hi, t)
+        _newton_row(F, a, b, taw, S, es, lo, hi, t, prev)
         for j in range(n_p):
-            q_floor = _flux(F[j], a, b, taw, S, floor)
-            if q_floor <= es * floor**4:
+            if q_floor[j] <= es * floor**4:
                 t_out[r, j] = floor
-                q_out[r, j] = q_floor
+                q_out[r, j] = q_floor[j]
                 continue
             tj = t[j]
             q = _flux(F[j], a, b, taw, S, tj)
