@@ -149,8 +149,8 @@ class HeatingModel(Configurable):
             cap = self.stagnation if (code == WINDWARD and self.nose_treatment == "cap") else None
             envelope = self.leeward if (code == WINDWARD and part is shallow) else None
             t_r, q_r = self._equilibrium(corr, cap, envelope, flow, site, emissivity, (T, idx.size))
-            tw[:, idx] = t_r
-            q[:, idx] = q_r
+            _scatter_columns(tw, idx, t_r)
+            _scatter_columns(q, idx, q_r)
         return SurfaceHeating(times_s=times, heat_flux_W_m2=q, wall_temperature_K=tw, region=region.astype(np.int8))
 
 
@@ -238,6 +238,15 @@ def body_angle_sine(normals: np.ndarray, alpha_rad) -> np.ndarray:
     s = _body_angle_sine(np.ascontiguousarray(d[:, 0]), np.ascontiguousarray(d[:, 2]),
                          np.ascontiguousarray(n[:, 0]), np.ascontiguousarray(n[:, 2]))
     return s[0] if np.ndim(alpha_rad) == 0 else s
+
+
+@njit(cache=True)
+def _scatter_columns(out, idx, a):  # pragma: no cover - compiled
+    """out[:, idx] = a for a (T, len(idx)) of any layout (broadcast views too); numpy's fancy
+    assignment along the second axis is several times slower."""
+    for r in range(out.shape[0]):
+        for j in range(idx.size):
+            out[r, idx[j]] = a[r, j]
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -418,18 +427,25 @@ def _linear_root(q0, s, es, floor):  # pragma: no cover - compiled
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _newton_from_above(q0, s, es, floor, n_iter):  # pragma: no cover - compiled
-    """Fixed-count Newton on g(T) = q0 + s T - es T^4 from the cold-wall upper bound. g is concave
-    and decreasing there, so the iterates descend monotonically onto the root. Iterations are the
-    outer loop and elements the inner one, which has no branches, so it vectorises (SIMD)."""
+    """At most ``n_iter`` Newton sweeps on g(T) = q0 + s T - es T^4 from the cold-wall upper bound. g
+    is concave and decreasing there, so the iterates descend monotonically onto the root. Iterations
+    are the outer loop and elements the inner one, which has no branches, so it vectorises (SIMD);
+    from the fourth sweep on it stops once no element moved by more than 1e-12 of the floor (the
+    test is a separate loop, so the sweep stays vectorised)."""
     n = q0.size
     t = np.empty(n)
+    prev = np.empty(n)
     for i in range(n):
         t[i] = max(np.sqrt(np.sqrt(max(q0[i], 0.0) / es)), floor)
-    for _ in range(n_iter):
+    for k in range(n_iter):
+        if k >= 3:
+            prev[:] = t
         for i in range(n):
             ti = t[i]
             t2 = ti * ti
             t[i] = ti - (q0[i] + s[i] * ti - es * t2 * t2) / (s[i] - 4.0 * es * t2 * ti)
+        if k >= 3 and np.max(np.abs(t - prev)) <= 1e-12 * max(floor, 1.0):
+            break
     return t
 
 
@@ -451,6 +467,7 @@ def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, cap_per_time
     q_out = np.empty((n_t, n_p))
     q0, s, q0c, sc = np.empty(n_p), np.empty(n_p), np.empty(n_p), np.empty(n_p)
     tc_fast = np.empty(n_p)
+    bad = np.empty(n_p, dtype=np.bool_)
     f2 = floor * floor
     for r in range(n_t):
         _row(q0_2d, r, q0)
@@ -465,18 +482,48 @@ def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, cap_per_time
                     tc_fast[i] = tc_row
             else:
                 tc_fast = _newton_from_above(q0c, sc, es, floor, 8)
+        _accept_row(t_fast, tc_fast, q0, s, q0c, sc, has_cap, es, floor, t_out[r], q_out[r], bad)
         for i in range(n_p):
-            t = _checked(t_fast[i], q0[i], s[i], es, floor, f2)
-            q = max(q0[i] + s[i] * t, 0.0)
-            # The cap's root lies below t only where the cap is below the flux at t (both fall with T_w).
-            if has_cap and q0c[i] + sc[i] * t < q:
-                tc = _checked(tc_fast[i], q0c[i], sc[i], es, floor, f2)
-                if tc < t:
-                    t = tc
-                q = min(max(q0[i] + s[i] * t, 0.0), max(q0c[i] + sc[i] * t, 0.0))
-            t_out[r, i] = t
-            q_out[r, i] = q
+            if bad[i]:  # rare: the vectorised iterate did not solve the element; exact scalar path
+                t = _checked(t_fast[i], q0[i], s[i], es, floor, f2)
+                q = max(q0[i] + s[i] * t, 0.0)
+                # The cap's root lies below t only where the cap is below the flux at t (both fall with T_w).
+                if has_cap and q0c[i] + sc[i] * t < q:
+                    tc = _checked(tc_fast[i], q0c[i], sc[i], es, floor, f2)
+                    if tc < t:
+                        t = tc
+                    q = min(max(q0[i] + s[i] * t, 0.0), max(q0c[i] + sc[i] * t, 0.0))
+                t_out[r, i] = t
+                q_out[r, i] = q
     return t_out, q_out
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def _accept_row(t_fast, tc_fast, q0, s, q0c, sc, has_cap, es, floor, t_row, q_row, bad):  # pragma: no cover - compiled
+    """Branch-free (vectorised) acceptance of the Newton iterates of one row: the root of the flux,
+    or of the cap where the cap is below the flux, or the floor where unheated. ``bad`` flags the
+    elements whose iterate fails the residual test; the caller redoes those exactly."""
+    f4 = floor * floor * floor * floor
+    for i in range(t_fast.size):
+        heated = q0[i] + s[i] * floor > es * f4
+        t = t_fast[i] if heated else floor
+        rad = es * t * t * t * t
+        ok = (not heated) or (t >= floor and abs(q0[i] + s[i] * t - rad) <= 0.5e-11 * rad)
+        q = max(q0[i] + s[i] * t, 0.0)
+        if has_cap:
+            capped = q0c[i] + sc[i] * t < q
+            cheated = q0c[i] + sc[i] * floor > es * f4
+            tc = tc_fast[i] if cheated else floor
+            radc = es * tc * tc * tc * tc
+            okc = (not cheated) or (tc >= floor and abs(q0c[i] + sc[i] * tc - radc) <= 0.5e-11 * radc)
+            ok = ok and ((not capped) or okc)
+            t2 = tc if (capped and tc < t) else t
+            qc = min(max(q0[i] + s[i] * t2, 0.0), max(q0c[i] + sc[i] * t2, 0.0))
+            q = qc if capped else q
+            t = t2
+        t_row[i] = t
+        q_row[i] = q
+        bad[i] = not ok
 
 
 @njit(cache=True, error_model="numpy")

@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit, vectorize
 
 from rvw_framework import Component, Configurable, hookimpl, require
 from rvw_framework.model import FlowState, HeatingSite
@@ -33,10 +34,44 @@ from ._common import HotWallLinear, arr, hot_wall_factor, positive_density, posi
 TURBULENT_SPLIT_M_S = 3962.4
 
 
-def _angles(site: HeatingSite) -> tuple[np.ndarray, np.ndarray]:
-    """(cos phi, sin phi) with phi clipped to [0, pi/2]: a surface turned away from the flow gets 0."""
-    s = site.sin_body_angle_or_computed()
-    return np.sqrt(1.0 - s * s), s  # cos from sin (phi in [0, pi/2]): one transcendental fewer
+def _flat_plate_flux(sin_phi, x, free) -> np.ndarray:
+    """cos^1/2(phi) sin(phi) x^-1/2 * free, phi clipped to [0, pi/2], broadcast like numpy.
+
+    One compiled pass (the numpy expression made nine); the common layout, sines (T, P) with x
+    per panel and ``free`` per time, takes a row kernel that needs x^-1/2 once per panel.
+    """
+    s = np.asarray(sin_phi, dtype=float)
+    if s.ndim == 2:
+        n_t, n_p = s.shape
+        try:
+            x_row = np.broadcast_to(np.asarray(x, dtype=float), (1, n_p))
+            free_col = np.broadcast_to(np.asarray(free, dtype=float), (n_t, 1))
+        except ValueError:
+            pass
+        else:
+            return _flat_plate_rows(s, x_row, free_col)
+    return _flat_plate_ufunc(s, x, free)
+
+
+@njit(cache=True, fastmath=True)
+def _flat_plate_rows(s, x_row, free_col):  # pragma: no cover - compiled
+    n_t, n_p = s.shape
+    out = np.empty((n_t, n_p))
+    inv_sqrt_x = np.empty(n_p)
+    for j in range(n_p):
+        inv_sqrt_x[j] = 1.0 / np.sqrt(x_row[0, j])
+    for r in range(n_t):
+        f = free_col[r, 0]
+        for j in range(n_p):
+            v = min(max(s[r, j], 0.0), 1.0)
+            out[r, j] = np.sqrt(np.sqrt(1.0 - v * v)) * v * inv_sqrt_x[j] * f
+    return out
+
+
+@vectorize(["float64(float64, float64, float64)"], cache=True)
+def _flat_plate_ufunc(sin_phi, x, free):  # pragma: no cover - compiled
+    s = min(max(sin_phi, 0.0), 1.0)
+    return np.sqrt(np.sqrt(1.0 - s * s)) * s / np.sqrt(x) * free
 
 
 @dataclass(frozen=True)
@@ -68,11 +103,13 @@ class TauberFlatPlate(HotWallLinear, Configurable):
     include_static_enthalpy: bool = False
 
     def cold_wall_flux(self, flow: FlowState, site: HeatingSite) -> np.ndarray:
-        c, s = _angles(site)
-        geom = self.constant * np.sqrt(c) * s / np.sqrt(arr(site.running_length_m))
+        s = site.sin_body_angle
+        if s is None:
+            s = site.sin_body_angle_or_computed()
         v = positive_speed(flow)
-        free = np.sqrt(positive_density(flow)) * v ** 3.2
-        return geom * free
+        free = self.constant * np.sqrt(positive_density(flow)) * v ** 3.2
+        # one compiled pass over panels and times (the numpy expression made nine)
+        return _flat_plate_flux(s, arr(site.running_length_m), free)
 
 
 
