@@ -132,6 +132,29 @@ def registry_with(extra_plugins: Sequence[str] = ()) -> "Registry":
 
 
 _STUDIES: dict[str, "Study"] = {}
+_MALLOC_TUNED: list[bool] = []
+
+
+def reuse_freed_memory() -> None:
+    """Keep freed memory in this process for reuse (glibc only; elsewhere nothing happens).
+
+    An evaluation allocates and frees arrays of a few MB (panels x heating times). glibc returns
+    such blocks to the kernel at once (mmap/trim), so the next evaluation pays a page fault per 4 kB
+    again, a few ms per evaluation (measured 5-10 %). Raising the mmap and trim thresholds keeps them
+    in the heap. Called once in each evaluating process.
+    """
+    if _MALLOC_TUNED or not sys.platform.startswith("linux"):
+        return
+    _MALLOC_TUNED.append(True)
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL("libc.so.6")
+        m_trim_threshold, m_mmap_threshold = -1, -3
+        libc.mallopt(m_mmap_threshold, 32 * 1024 * 1024)  # glibc's largest allowed value
+        libc.mallopt(m_trim_threshold, 512 * 1024 * 1024)
+    except (OSError, AttributeError):  # not glibc (musl, ...): keep the allocator's defaults
+        pass
 
 
 def worker_study(config_json: str, extra_plugins: Sequence[str] = ()) -> "Study":
@@ -141,6 +164,7 @@ def worker_study(config_json: str, extra_plugins: Sequence[str] = ()) -> "Study"
     if study is None:
         from .study import Study
 
+        reuse_freed_memory()
         study = Study.from_config(json.loads(config_json), source="<worker>", registry=registry_with(extra_plugins))
         _STUDIES[key] = study
     return study
@@ -194,6 +218,7 @@ class SerialBackend:
 
     def __init__(self, study: "Study"):
         self.study = study
+        reuse_freed_memory()
 
     def map(self, designs: Sequence[Mapping[str, float]], on_result: OnResult) -> None:
         for i, d in enumerate(designs):

@@ -99,25 +99,27 @@ class Implicit1D(Configurable):
         vol[0] = vol[-1] = 0.5
         T = np.full((N, P), t_init)
         wall_f = np.ascontiguousarray(wall_f)
-        flux_f = np.ascontiguousarray(flux_f) if flux_f is not None else np.zeros((S, P))
+        flux_f = np.ascontiguousarray(flux_f) if flux_f is not None else None
         eps = float(material.emissivity)
         rho = float(material.density_kg_m3)
-        outer = np.empty((S, P))
         inner = np.empty((S, P))
+        outer = np.empty((S, P)) if eb or not getattr(material, "constant_properties", False) else wall_f
         if getattr(material, "constant_properties", False):
             k = float(material.conductivity_W_mK(np.array(t_init)))
             cp = float(material.specific_heat_J_kgK(np.array(t_init)))
             if eb:
                 march_uniform(T, wall_f, flux_f, rho * cp * dx, k / dx, dt, theta, eb, eps, outer, inner)
             else:
-                self._march_modal(T, wall_f, k / (rho * cp * dx * dx), dt, theta, outer, inner)
+                # prescribed: the outer face is the given wall temperature (outer is wall_f)
+                self._march_modal(T, wall_f, k / (rho * cp * dx * dx), dt, theta, inner)
         else:
+            flux_f = flux_f if flux_f is not None else np.zeros((S, P))
             self._march_variable(T, wall_f, flux_f, dx, vol, dt, theta, eb, eps, rho, material, outer, inner)
         if m > 1:
             outer, inner = outer[::m], inner[::m]
         return outer, inner, T
 
-    def _march_modal(self, T, wall, fourier, dt, theta, outer, inner):
+    def _march_modal(self, T, wall, fourier, dt, theta, inner):
         """Prescribed outer face with constant properties: the modal recurrence of
         :func:`march_modal` (same discrete solution as the tridiagonal sweep, about 5x faster)."""
         lam, phi = unit_modes(T.shape[0])
@@ -126,7 +128,6 @@ class Implicit1D(Configurable):
         y = phi.T @ (weight[:, None] * T[1:])  # D-orthonormal modes: phi^-1 = phi^T D
         march_modal(y, wall, fourier, dt, theta, lam, np.ascontiguousarray(phi[0]),
                     np.ascontiguousarray(phi[-1]), inner)
-        outer[:] = wall
         T[0] = wall[-1]
         T[1:] = phi @ y
 
