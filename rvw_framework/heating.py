@@ -13,7 +13,8 @@ model (the paper's section 4, eqs. 4-8):
    (``aero_table.cp_alpha_rad``; the flown alpha at the first heating time if the table has none),
    so each panel keeps one correlation through the flight:
    stagnation = phi >= ``stagnation_angle_deg`` (the nose-cap neighbourhood of the stagnation point),
-   plus always the panel facing the flow most (it holds the stagnation point on a coarse mesh);
+   plus always the panel facing the flow most (it holds the stagnation point on a coarse mesh;
+   on a mirrored mesh, both panels beside the symmetry plane);
    windward = 0 < phi < ``stagnation_angle_deg``; leeward = phi <= 0 (Newtonian shadow).
    The windward correlation sees the phi of each time (clipped at 0 by the correlation if the panel
    turns away at low-speed alpha).
@@ -35,6 +36,9 @@ model (the paper's section 4, eqs. 4-8):
    T_floor^4: negligible heating, high altitude, low speed), T_w = T_floor (285 K default, the
    paper's initial TPS temperature in equilibrium with the atmosphere at entry) and the reported flux
    is q(T_floor).
+7. **Distinct panels.** Panels with bitwise-equal normal (x, z) and running length see the same
+   flow (the two halves of a mirrored mesh, since the flight is in the symmetry plane), so each such
+   set is solved once and copied; ``SurfaceHeating.same_as`` records it for the thermal stage.
 """
 from __future__ import annotations
 
@@ -122,18 +126,22 @@ class HeatingModel(Configurable):
         times = heating_times(flight, self.time_step_s, self.end)
         flow, alpha = resample_flight(flight, times)
         mesh = vehicle.mesh
+        x_all = np.maximum(running_length(vehicle), self.min_running_length_m)
+        # Panels with the same normal (x, z) and running length are heated identically (the two
+        # halves of a mirrored mesh: the flight is in the symmetry plane); solve each once.
+        first, inverse = distinct_panels(mesh.normals, x_all)
+        normals, x = mesh.normals[first], x_all[first]
         alpha_split = (aero_table.cp_alpha_rad if aero_table is not None and aero_table.cp_alpha_rad is not None
                        else float(alpha[0]))
-        region = split_regions(mesh.normals, alpha_split, np.radians(self.stagnation_angle_deg))
-        shallow = np.zeros(mesh.n_panels, dtype=bool)
+        region = split_regions(normals, alpha_split, np.radians(self.stagnation_angle_deg))
+        shallow = np.zeros(first.size, dtype=bool)
         if self.windward_envelope_deg > 0.0:
-            s_split = body_angle_sine(mesh.normals, float(alpha_split))
+            s_split = body_angle_sine(normals, float(alpha_split))
             shallow = (region == WINDWARD) & (s_split < np.sin(np.radians(self.windward_envelope_deg)))
-        x = np.maximum(running_length(vehicle), self.min_running_length_m)
         rn = float(vehicle.nose_radius_m)
         if not (np.isfinite(rn) and rn > 0):
             raise ValueError(f"vehicle.nose_radius_m must be positive; got {rn}")
-        T, P = times.size, mesh.n_panels
+        T, P = times.size, first.size
         q = np.empty((T, P))  # every panel is in exactly one of the groups below
         tw = np.empty((T, P))
         groups = ((STAGNATION, self.stagnation, None), (WINDWARD, self.windward, ~shallow),
@@ -142,7 +150,7 @@ class HeatingModel(Configurable):
             idx = np.flatnonzero((region == code) if part is None else (region == code) & part)
             if idx.size == 0 or T == 0:
                 continue
-            s_region = body_angle_sine(mesh.normals[idx], alpha)  # (T, P_r), C order
+            s_region = body_angle_sine(normals[idx], alpha)  # (T, P_r), C order
             # one nose radius for the region: a (1, 1) array keeps per-time factors (T, 1) in the correlations
             site = HeatingSite(nose_radius_m=np.full((1, 1), rn), running_length_m=x[None, idx],
                                sin_body_angle=s_region)
@@ -151,7 +159,11 @@ class HeatingModel(Configurable):
             t_r, q_r = self._equilibrium(corr, cap, envelope, flow, site, emissivity, (T, idx.size))
             _scatter_columns(tw, idx, t_r)
             _scatter_columns(q, idx, q_r)
-        return SurfaceHeating(times_s=times, heat_flux_W_m2=q, wall_temperature_K=tw, region=region.astype(np.int8))
+        if inverse is not None:
+            q, tw, region = np.take(q, inverse, axis=1), np.take(tw, inverse, axis=1), region[inverse]
+        same_as = first[inverse] if inverse is not None else np.arange(mesh.n_panels)
+        return SurfaceHeating(times_s=times, heat_flux_W_m2=q, wall_temperature_K=tw, region=region.astype(np.int8),
+                              same_as=same_as)
 
 
     def _equilibrium(self, corr: Any, cap: Any | None, envelope: Any | None, flow: FlowState,
@@ -256,6 +268,19 @@ def _body_angle_sine(dx, dz, nx, nz):  # pragma: no cover - compiled
         for j in range(nx.size):
             out[i, j] = min(max(-(dx[i] * nx[j] + dz[i] * nz[j]), -1.0), 1.0)
     return out
+
+
+def distinct_panels(normals: np.ndarray, running_length_m: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """(first, inverse): one panel per set of panels with bitwise-equal heating inputs (normal x and
+    z, running length), and for every panel the position of its set in ``first``, so that
+    ``a[first][inverse]`` is ``a`` for those inputs. ``inverse`` is None (and ``first`` every panel,
+    in order) when no two panels are alike."""
+    n = np.asarray(normals, dtype=float)
+    key = np.ascontiguousarray(np.stack([n[:, 0], n[:, 2], np.asarray(running_length_m, dtype=float)], axis=1))
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    if first.size == key.shape[0]:
+        return np.arange(key.shape[0]), None
+    return first, inverse.ravel()
 
 
 def split_regions(normals: np.ndarray, alpha_rad: float, stagnation_angle_rad: float) -> np.ndarray:

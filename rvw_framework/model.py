@@ -412,12 +412,16 @@ class SurfaceHeating:
     times_s ``(T,)``; heat_flux_W_m2 and wall_temperature_K ``(T, P)`` (radiative equilibrium, or
     whatever boundary the heating model states); region ``(P,)`` int8: 0 stagnation, 1 windward,
     2 leeward (see :data:`HEATING_REGIONS`).
+    same_as ``(P,)`` int or None: for each panel, a panel whose heating columns are identical (its own
+    index if none is). A model that solves each distinct panel once (the two halves of a mirrored
+    mesh) sets it, so later stages can do the same.
     """
 
     times_s: FloatArray
     heat_flux_W_m2: FloatArray
     wall_temperature_K: FloatArray
     region: NDArray[np.int8]
+    same_as: NDArray[np.intp] | None = None
 
 
 HEATING_REGIONS: tuple[str, ...] = ("stagnation", "windward", "leeward")

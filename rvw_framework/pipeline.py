@@ -15,7 +15,7 @@ import numpy as np
 
 from .constraints import evaluate_constraints
 from .errors import InvalidDesign
-from .model import Evaluation, MassBreakdown
+from .model import Evaluation, MassBreakdown, SurfaceHeating, ThermalHistory
 
 if TYPE_CHECKING:  # pragma: no cover
     from .study import Study
@@ -24,6 +24,37 @@ class StageFailure(Exception):
     def __init__(self, stage: str, reason: str):
         self.stage, self.reason = stage, reason
         super().__init__(f"{stage}: {reason}")
+
+
+def solve_thermal(study: "Study", surface: SurfaceHeating, thickness_m: np.ndarray) -> ThermalHistory:
+    """The thermal stage: each distinct panel once. Panels whose heating columns are the same
+    (``surface.same_as``) and whose TPS is as thick have the same temperatures, so the solver gets one
+    of each (half the panels of a mirrored mesh) and the result is expanded to every panel."""
+    cols, inverse = _distinct_thermal_panels(surface.same_as, thickness_m)
+    tw, q = surface.wall_temperature_K, surface.heat_flux_W_m2
+    if cols is not None:
+        tw, q, thickness_m = np.take(tw, cols, axis=1), np.take(q, cols, axis=1), thickness_m[cols]
+    history = study.thermal.solve(surface.times_s, tw, thickness_m, study.material,
+                                  initial_temperature_K=study.spec.tps.initial_temperature_K, heat_flux_W_m2=q)
+    if cols is None:
+        return history
+    expand = lambda a: None if a is None else np.take(a, inverse, axis=1)  # noqa: E731
+    return ThermalHistory(times_s=history.times_s, wall_temperature_K=expand(history.wall_temperature_K),
+                          inner_temperature_K=expand(history.inner_temperature_K),
+                          heat_flux_W_m2=surface.heat_flux_W_m2)
+
+
+def _distinct_thermal_panels(same_as: np.ndarray | None, thickness_m: np.ndarray):
+    """(columns, inverse) of the distinct thermal problems, or (None, None) if there is nothing to share."""
+    if same_as is None:
+        return None, None
+    same_as = np.asarray(same_as)
+    if same_as.shape != thickness_m.shape or np.all(same_as == np.arange(same_as.size)):
+        return None, None
+    if not np.array_equal(thickness_m, thickness_m[same_as]):
+        return None, None  # a layout that is not symmetric: solve every panel
+    cols, inverse = np.unique(same_as, return_inverse=True)
+    return cols, inverse.ravel()
 
 
 def non_finite_fields(obj: Any, prefix: str = "") -> list[str]:
@@ -106,13 +137,7 @@ def evaluate(study: "Study", design: Mapping[str, float] | None = None) -> Evalu
         if study.heating is not None:
             surface = results["heating"] = stage("heating", study.heating.compute, vehicle, aero, flight, study.material.emissivity)
             thermal = results["thermal"] = stage(
-                "thermal",
-                lambda: study.thermal.solve(
-                    surface.times_s, surface.wall_temperature_K, results["thickness_m"], study.material,
-                    initial_temperature_K=study.spec.tps.initial_temperature_K,
-                    heat_flux_W_m2=surface.heat_flux_W_m2,
-                ),
-            )
+                "thermal", solve_thermal, study, surface, results["thickness_m"])
         results["constraints"] = stage("constraints", evaluate_constraints, study.constraints, flight, thermal, check=False)
         results["objectives"] = stage("objectives", objective_values, study, results, check=False)
     except StageFailure as exc:
