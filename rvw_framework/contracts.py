@@ -159,6 +159,8 @@ class ThermalSolver(Protocol):
     times_s ``(T,)``; wall_temperature_K ``(T, P)`` prescribed outer-face temperature;
     heat_flux_W_m2 ``(T, P)`` convective input for solvers with an energy-balance boundary
     (None otherwise); thickness_m ``(P,)``. Returns the temperatures at the outer and inner faces.
+    Optional attribute ``needs_heat_flux`` (bool, default True): False lets the pipeline skip
+    preparing ``heat_flux_W_m2`` for a solver that only uses the prescribed wall temperature.
     """
 
     def solve(

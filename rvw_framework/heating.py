@@ -276,11 +276,18 @@ def distinct_panels(normals: np.ndarray, running_length_m: np.ndarray) -> tuple[
     ``a[first][inverse]`` is ``a`` for those inputs. ``inverse`` is None (and ``first`` every panel,
     in order) when no two panels are alike."""
     n = np.asarray(normals, dtype=float)
-    key = np.ascontiguousarray(np.stack([n[:, 0], n[:, 2], np.asarray(running_length_m, dtype=float)], axis=1))
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    if first.size == key.shape[0]:
-        return np.arange(key.shape[0]), None
-    return first, inverse.ravel()
+    x = np.asarray(running_length_m, dtype=float)
+    order = np.lexsort((n[:, 2], n[:, 0], x))  # three 1-D keys: cheaper than np.unique(axis=0)
+    keys = np.stack([x[order], n[order, 0], n[order, 2]])
+    new_set = np.r_[True, np.any(keys[:, 1:] != keys[:, :-1], axis=0)]
+    if new_set.all():
+        return np.arange(x.size), None
+    set_of_sorted = np.cumsum(new_set) - 1
+    inverse = np.empty(x.size, dtype=np.intp)
+    inverse[order] = set_of_sorted
+    first = np.full(int(set_of_sorted[-1]) + 1, x.size, dtype=np.intp)
+    np.minimum.at(first, inverse, np.arange(x.size))  # lowest panel index of each set
+    return first, inverse
 
 
 def split_regions(normals: np.ndarray, alpha_rad: float, stagnation_angle_rad: float) -> np.ndarray:

@@ -33,14 +33,17 @@ def solve_thermal(study: "Study", surface: SurfaceHeating, thickness_m: np.ndarr
     cols, inverse = _distinct_thermal_panels(surface.same_as, thickness_m)
     tw, q = surface.wall_temperature_K, surface.heat_flux_W_m2
     if cols is not None:
-        tw, q, thickness_m = np.take(tw, cols, axis=1), np.take(q, cols, axis=1), thickness_m[cols]
+        tw, thickness_m = np.take(tw, cols, axis=1), thickness_m[cols]
+        q = np.take(q, cols, axis=1) if getattr(study.thermal, "needs_heat_flux", True) else None
     history = study.thermal.solve(surface.times_s, tw, thickness_m, study.material,
                                   initial_temperature_K=study.spec.tps.initial_temperature_K, heat_flux_W_m2=q)
     if cols is None:
         return history
-    expand = lambda a: None if a is None else np.take(a, inverse, axis=1)  # noqa: E731
-    return ThermalHistory(times_s=history.times_s, wall_temperature_K=expand(history.wall_temperature_K),
-                          inner_temperature_K=expand(history.inner_temperature_K),
+    # a prescribed-wall solver may hand back the wall it was given: then that is the full one
+    outer = (surface.wall_temperature_K if history.wall_temperature_K is tw
+             else np.take(history.wall_temperature_K, inverse, axis=1))
+    return ThermalHistory(times_s=history.times_s, wall_temperature_K=outer,
+                          inner_temperature_K=np.take(history.inner_temperature_K, inverse, axis=1),
                           heat_flux_W_m2=surface.heat_flux_W_m2)
 
 
@@ -53,8 +56,12 @@ def _distinct_thermal_panels(same_as: np.ndarray | None, thickness_m: np.ndarray
         return None, None
     if not np.array_equal(thickness_m, thickness_m[same_as]):
         return None, None  # a layout that is not symmetric: solve every panel
-    cols, inverse = np.unique(same_as, return_inverse=True)
-    return cols, inverse.ravel()
+    cols = np.flatnonzero(same_as == np.arange(same_as.size))  # the panels that represent their set
+    if not np.array_equal(same_as[same_as], same_as):
+        return None, None  # not a representative map: solve every panel
+    position = np.empty(same_as.size, dtype=np.intp)
+    position[cols] = np.arange(cols.size)
+    return cols, position[same_as]
 
 
 def non_finite_fields(obj: Any, prefix: str = "") -> list[str]:
@@ -62,7 +69,9 @@ def non_finite_fields(obj: Any, prefix: str = "") -> list[str]:
     if obj is None:
         return []
     if isinstance(obj, np.ndarray):
-        if obj.dtype.kind == "f" and not np.all(np.isfinite(obj)):
+        # min and max propagate NaN, and are finite only without inf: two fast reductions instead
+        # of a boolean array the size of the panels x times
+        if obj.dtype.kind == "f" and obj.size and not (np.isfinite(obj.min()) and np.isfinite(obj.max())):
             return [prefix or "array"]
         return []
     if isinstance(obj, (float, np.floating)):

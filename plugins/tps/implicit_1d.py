@@ -54,6 +54,11 @@ class Implicit1D(Configurable):
         require(self.boundary in _BOUNDARIES, "boundary", self.boundary, " or ".join(_BOUNDARIES))
         require(self.property_iterations in (1, 2), "property_iterations", self.property_iterations, "1 or 2")
 
+    @property
+    def needs_heat_flux(self) -> bool:
+        """Only the energy-balance boundary reads the convective flux (see ThermalSolver)."""
+        return self.boundary == "energy-balance"
+
     # ------------------------------------------------------------------------------------------
     def solve(self, times_s, wall_temperature_K, thickness_m, material, initial_temperature_K: float = 285.0,
               heat_flux_W_m2=None) -> ThermalHistory:
