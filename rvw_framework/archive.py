@@ -123,7 +123,11 @@ def x_key(x: Iterable[float]) -> str:
 
 
 def dumps(v: Any) -> str:
-    return json.dumps(json_safe(v), allow_nan=False)
+    """JSON text of ``v`` with NaN/inf as null and numpy values as numbers (see :func:`json_safe`)."""
+    try:  # plain data, the usual record: no copy needed
+        return json.dumps(v, allow_nan=False)
+    except (TypeError, ValueError):
+        return json.dumps(json_safe(v), allow_nan=False)
 
 
 def _loads(s: str | None, default: Any = None) -> Any:
@@ -154,21 +158,22 @@ class Archive:
         return dict(self.db.execute("SELECT key, value FROM run").fetchall())
 
     # -- evaluations -------------------------------------------------------------------------
-    def add_evaluation(self, generation: int, batch_index: int, x: Iterable[float], record: Mapping[str, Any]) -> None:
-        """Archive one evaluation record (see :func:`rvw_framework.execution.evaluate_record`) at once."""
+    def add_evaluation(self, generation: int, batch_index: int, x: Iterable[float], record: Mapping[str, Any]) -> dict[str, Any]:
+        """Archive one evaluation record (see :func:`rvw_framework.execution.evaluate_record`) at once;
+        returns it as :meth:`records` will read it back (:func:`as_archived`)."""
+        text = _archived_text(record)
         row = (
-            int(generation), int(batch_index), x_key(x), dumps(record.get("design", {})),
-            _finite_or_none(record.get("mass_kg")), dumps(record.get("objectives", {})),
-            dumps(record.get("constraints", {})), dumps(record.get("g", [])), int(bool(record.get("feasible"))),
-            str(record.get("status", "")), dumps(record.get("stage_times_s", {})),
-            _finite_or_none(record.get("wall_time_s")), str(record.get("worker", "")),
-            dumps(record.get("summary", {})), now_iso(),
+            int(generation), int(batch_index), x_key(x), text["design"], _finite_or_none(record.get("mass_kg")),
+            text["objectives"], text["constraints"], text["g"], int(bool(record.get("feasible"))),
+            str(record.get("status", "")), text["stage_times_s"], _finite_or_none(record.get("wall_time_s")),
+            str(record.get("worker", "")), dumps(record.get("summary", {})), now_iso(),
         )
         with self.db:
             self.db.execute(
                 f"INSERT OR IGNORE INTO evaluations ({', '.join(_EVAL_COLUMNS)}) VALUES ({', '.join('?' * len(row))})",
                 row,
             )
+        return _archived_from_text(record, text)
 
     def records(self) -> dict[str, dict[str, Any]]:
         """Every archived evaluation as a record keyed by ``x_key`` (what resume looks designs up in)."""
@@ -229,23 +234,31 @@ def _finite_or_none(v: Any) -> float | None:
     return f if math.isfinite(f) else None
 
 
+_JSON_FIELDS = (("design", {}), ("objectives", {}), ("constraints", {}), ("g", []), ("stage_times_s", {}))
+
+
+def _archived_text(record: Mapping[str, Any]) -> dict[str, str]:
+    return {name: dumps(record.get(name, default)) for name, default in _JSON_FIELDS}
+
+
+def _archived_from_text(record: Mapping[str, Any], text: Mapping[str, str]) -> dict[str, Any]:
+    m = _finite_or_none(record.get("mass_kg"))
+    w = _finite_or_none(record.get("wall_time_s"))
+    out = {name: json.loads(text[name]) for name, _ in _JSON_FIELDS}
+    out.update({
+        "mass_kg": float("nan") if m is None else m,
+        "feasible": bool(record.get("feasible")),
+        "status": str(record.get("status", "")),
+        "wall_time_s": float("nan") if w is None else w,
+        "worker": str(record.get("worker", "")),
+    })
+    return out
+
+
 def as_archived(record: Mapping[str, Any]) -> dict[str, Any]:
     """The record exactly as :meth:`Archive.records` will read it back (so a live run and a resumed
     run hand the optimiser bit-identical values)."""
-    m = _finite_or_none(record.get("mass_kg"))
-    w = _finite_or_none(record.get("wall_time_s"))
-    return {
-        "design": json.loads(dumps(record.get("design", {}))),
-        "mass_kg": float("nan") if m is None else m,
-        "objectives": json.loads(dumps(record.get("objectives", {}))),
-        "constraints": json.loads(dumps(record.get("constraints", {}))),
-        "g": json.loads(dumps(record.get("g", []))),
-        "feasible": bool(record.get("feasible")),
-        "status": str(record.get("status", "")),
-        "stage_times_s": json.loads(dumps(record.get("stage_times_s", {}))),
-        "wall_time_s": float("nan") if w is None else w,
-        "worker": str(record.get("worker", "")),
-    }
+    return _archived_from_text(record, _archived_text(record))
 
 
 def open_archive(run_dir: str | Path) -> Archive:

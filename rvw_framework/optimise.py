@@ -102,9 +102,8 @@ class ArchivedEvaluator:
 
             def on_result(j: int, rec: dict[str, Any]) -> None:
                 k, i = order[j]
-                if self.archive is not None:
-                    self.archive.add_evaluation(self.generation, i, X[i], rec)
-                self.cache[k] = as_archived(rec)
+                self.cache[k] = (self.archive.add_evaluation(self.generation, i, X[i], rec)
+                                 if self.archive is not None else as_archived(rec))
                 self.n_new += 1
                 if self.on_evaluation is not None:
                     self.on_evaluation(self.n_new)
