@@ -285,9 +285,7 @@ def distinct_panels(normals: np.ndarray, running_length_m: np.ndarray) -> tuple[
     set_of_sorted = np.cumsum(new_set) - 1
     inverse = np.empty(x.size, dtype=np.intp)
     inverse[order] = set_of_sorted
-    first = np.full(int(set_of_sorted[-1]) + 1, x.size, dtype=np.intp)
-    np.minimum.at(first, inverse, np.arange(x.size))  # lowest panel index of each set
-    return first, inverse
+    return order[new_set], inverse  # lexsort is stable: the lowest panel index of each set
 
 
 def split_regions(normals: np.ndarray, alpha_rad: float, stagnation_angle_rad: float) -> np.ndarray:
