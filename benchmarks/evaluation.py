@@ -1,9 +1,12 @@
 """Speed of one full evaluation, stage by stage (prints figures; never asserts).
 
-    python benchmarks/evaluation.py [STUDY.yaml] [--repeat N]
+    python benchmarks/evaluation.py [STUDY.yaml] [--repeat N] [--archive RUN/archive.sqlite]
 
 Reports the first call (including numba compilation or cache loading) and the median of N
-repeated calls after it, per stage and in total.
+repeated calls after it, per stage and in total. With ``--archive``, also the designs an
+optimisation actually evaluated (every 20th archived design from the middle of the run, each timed
+three times and the fastest kept, so the figure is robust to a noisy machine). Memory is handled as
+in an optimisation's worker processes (``reuse_freed_memory``).
 """
 from __future__ import annotations
 
@@ -13,6 +16,7 @@ import time
 from pathlib import Path
 
 import rvw_framework as rvw
+from rvw_framework.execution import reuse_freed_memory
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -21,7 +25,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("study", nargs="?", default=str(ROOT / "studies" / "paper.yaml"))
     ap.add_argument("--repeat", type=int, default=20)
+    ap.add_argument("--archive", default=None, help="a run's archive.sqlite: time the designs it evaluated")
     args = ap.parse_args()
+    reuse_freed_memory()
 
     t0 = time.perf_counter()
     study = rvw.load_study(args.study)
@@ -45,6 +51,33 @@ def main() -> None:
     for k, v in per_stage.items():
         print(f"  {k:12s} {statistics.median(v) * 1e3:8.2f} ms")
     print(f"  {'total':12s} {statistics.median(totals) * 1e3:8.2f} ms  (wall, incl. bookkeeping)")
+    if args.archive:
+        archived_designs(study, args.archive)
+
+
+def archived_designs(study, archive_path: str) -> None:
+    import json
+    import sqlite3
+
+    db = sqlite3.connect(f"file:{Path(archive_path).resolve()}?mode=ro", uri=True)
+    rows = db.execute("SELECT design_json FROM evaluations WHERE status = 'ok' ORDER BY id").fetchall()
+    designs = [json.loads(r[0]) for r in rows[len(rows) // 4: 3 * len(rows) // 4: 20]]
+    best: list[float] = []
+    stages: dict[str, list[float]] = {}
+    for d in designs:
+        runs = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            ev = study.evaluate(d)
+            runs.append((time.perf_counter() - t0, ev.stage_times_s))
+        t, st = min(runs, key=lambda r: r[0])
+        best.append(t)
+        for k, v in st.items():
+            stages.setdefault(k, []).append(v)
+    print(f"{len(designs)} designs from {archive_path} (fastest of 3 each), median:")
+    for k, v in stages.items():
+        print(f"  {k:12s} {statistics.median(v) * 1e3:8.2f} ms")
+    print(f"  {'total':12s} {statistics.median(best) * 1e3:8.2f} ms")
 
 
 if __name__ == "__main__":
