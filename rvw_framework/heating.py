@@ -38,7 +38,8 @@ model (the paper's section 4, eqs. 4-8):
    is q(T_floor).
 7. **Distinct panels.** Panels with bitwise-equal normal (x, z) and running length see the same
    flow (the two halves of a mirrored mesh, since the flight is in the symmetry plane), so each such
-   set is solved once and copied; ``SurfaceHeating.same_as`` records it for the thermal stage.
+   set is solved once; the result stores one column per set (``SurfaceHeating.distinct``), which the
+   thermal stage shares in turn.
 """
 from __future__ import annotations
 
@@ -52,6 +53,7 @@ from .contracts import LinearInWallTemperature, SolvesRadiativeEquilibrium
 from .gas import STEFAN_BOLTZMANN
 from .model import (
     AeroTable,
+    DistinctPanels,
     FlightHistory,
     FlowState,
     HeatingSite,
@@ -159,12 +161,10 @@ class HeatingModel(Configurable):
             t_r, q_r = self._equilibrium(corr, cap, envelope, flow, site, emissivity, (T, idx.size))
             _scatter_columns(tw, idx, t_r)
             _scatter_columns(q, idx, q_r)
-        if inverse is not None:
-            q, tw, region = np.take(q, inverse, axis=1), np.take(tw, inverse, axis=1), region[inverse]
-        same_as = first[inverse] if inverse is not None else np.arange(mesh.n_panels)
-        return SurfaceHeating(times_s=times, heat_flux_W_m2=q, wall_temperature_K=tw, region=region.astype(np.int8),
-                              same_as=same_as)
-
+        if inverse is None:
+            return SurfaceHeating(times_s=times, heat_flux_W_m2=q, wall_temperature_K=tw, region=region.astype(np.int8))
+        return SurfaceHeating(times_s=times, heat_flux_W_m2=q, wall_temperature_K=tw,
+                              region=region[inverse].astype(np.int8), distinct=DistinctPanels(first, inverse))
 
     def _equilibrium(self, corr: Any, cap: Any | None, envelope: Any | None, flow: FlowState,
                      site: HeatingSite, emissivity: float, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:

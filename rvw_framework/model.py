@@ -406,48 +406,156 @@ class FlightHistory:
 # Heating and TPS
 # --------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class SurfaceHeating:
+class DistinctPanels:
+    """Panels that share one solution: the two halves of a mirrored mesh, say.
+
+    columns ``(U,)``: one panel of each set (the lowest index); inverse ``(P,)``: for every panel the
+    position of its set in ``columns``. A per-panel array ``a`` stored once per set, ``(..., U)``, is
+    ``a[..., inverse]`` over all panels.
+    """
+
+    columns: NDArray[np.intp]
+    inverse: NDArray[np.intp]
+
+    @property
+    def same_as(self) -> NDArray[np.intp]:
+        """For every panel, the panel that represents its set."""
+        return self.columns[self.inverse]
+
+    def expand(self, a: FloatArray) -> FloatArray:
+        """``(..., U)`` per set -> ``(..., P)`` per panel."""
+        return np.take(a, self.inverse, axis=-1)
+
+
+class _PerPanelHistory:
+    """(T, P) per-panel arrays, optionally stored once per set of :class:`DistinctPanels` (T, U) and
+    expanded to every panel on first access. Stages that understand ``distinct`` (the pipeline's
+    thermal stage, the constraints) use the stored arrays and never pay for the expansion."""
+
+    __slots__ = ("times_s", "distinct", "_stored", "_full")
+    _ARRAYS: tuple[str, ...] = ()
+
+    def __init__(self, times_s: FloatArray, distinct: DistinctPanels | None, arrays: Mapping[str, Any]):
+        object.__setattr__(self, "times_s", times_s)
+        object.__setattr__(self, "distinct", distinct)
+        object.__setattr__(self, "_stored", dict(arrays))
+        object.__setattr__(self, "_full", {})
+
+    def __setattr__(self, name: str, value) -> None:
+        raise AttributeError(f"{type(self).__name__} is immutable (cannot set {name})")
+
+    def _array(self, name: str):
+        a = self._stored[name]
+        if a is None or self.distinct is None:
+            return a
+        full = self._full.get(name)
+        if full is None:
+            full = self._full[name] = self.distinct.expand(a)
+        return full
+
+    def stored_arrays(self) -> dict[str, Any]:
+        """The arrays as stored: (T, U) per distinct panel when ``distinct`` is set, else (T, P)."""
+        return dict(self._stored)
+
+    def _per_panel(self, reduced: FloatArray) -> FloatArray:
+        """A per-set reduction ``(U,)`` as a per-panel one ``(P,)``."""
+        return reduced if self.distinct is None else self.distinct.expand(reduced)
+
+    def __getstate__(self):
+        return (self.times_s, self.distinct, self._stored)
+
+    def __setstate__(self, state) -> None:
+        _PerPanelHistory.__init__(self, *state)
+
+    def __repr__(self) -> str:
+        shapes = {k: np.shape(v) for k, v in self._stored.items() if v is not None}
+        return f"{type(self).__name__}(times={np.shape(self.times_s)}, stored={shapes}, distinct={self.distinct is not None})"
+
+
+class SurfaceHeating(_PerPanelHistory):
     """Convective heating on every panel over the heating window.
 
     times_s ``(T,)``; heat_flux_W_m2 and wall_temperature_K ``(T, P)`` (radiative equilibrium, or
     whatever boundary the heating model states); region ``(P,)`` int8: 0 stagnation, 1 windward,
     2 leeward (see :data:`HEATING_REGIONS`).
-    same_as ``(P,)`` int or None: for each panel, a panel whose heating columns are identical (its own
-    index if none is). A model that solves each distinct panel once (the two halves of a mirrored
-    mesh) sets it, so later stages can do the same.
+    distinct: optional :class:`DistinctPanels`; then the two arrays are given per set, ``(T, U)``
+    (a model that solves each distinct panel once, e.g. the two halves of a mirrored mesh), and later
+    stages can do the same. The attributes always read ``(T, P)``.
     """
 
-    times_s: FloatArray
-    heat_flux_W_m2: FloatArray
-    wall_temperature_K: FloatArray
-    region: NDArray[np.int8]
-    same_as: NDArray[np.intp] | None = None
+    __slots__ = ("region",)
+    _ARRAYS = ("heat_flux_W_m2", "wall_temperature_K")
+
+    def __init__(self, times_s: FloatArray, heat_flux_W_m2: FloatArray, wall_temperature_K: FloatArray,
+                 region: NDArray[np.int8], distinct: DistinctPanels | None = None):
+        super().__init__(times_s, distinct, {"heat_flux_W_m2": heat_flux_W_m2, "wall_temperature_K": wall_temperature_K})
+        object.__setattr__(self, "region", region)
+
+    @property
+    def heat_flux_W_m2(self) -> FloatArray:
+        return self._array("heat_flux_W_m2")
+
+    @property
+    def wall_temperature_K(self) -> FloatArray:
+        return self._array("wall_temperature_K")
+
+    @property
+    def same_as(self) -> NDArray[np.intp] | None:
+        """For every panel, the panel whose heating it shares (None: every panel solved alone)."""
+        return None if self.distinct is None else self.distinct.same_as
+
+    @property
+    def max_heat_flux_W_m2(self) -> float:
+        return float(np.max(self._stored["heat_flux_W_m2"]))
+
+    def __getstate__(self):
+        return (self.times_s, self._stored["heat_flux_W_m2"], self._stored["wall_temperature_K"], self.region,
+                self.distinct)
+
+    def __setstate__(self, state) -> None:
+        SurfaceHeating.__init__(self, *state)
 
 
 HEATING_REGIONS: tuple[str, ...] = ("stagnation", "windward", "leeward")
 
 
-@dataclass(frozen=True)
-class ThermalHistory:
+class ThermalHistory(_PerPanelHistory):
     """Temperatures through the TPS of every panel.
 
     times_s ``(T,)``; wall_temperature_K (outer face) and inner_temperature_K (inner face) ``(T, P)``;
     heat_flux_W_m2 ``(T, P)`` into the outer face (may be the prescribed convective flux);
-    max_wall_temperature_K and max_inner_temperature_K ``(P,)``.
+    max_wall_temperature_K and max_inner_temperature_K ``(P,)``. distinct: as for
+    :class:`SurfaceHeating` (arrays then given per set, ``(T, U)``).
     """
 
-    times_s: FloatArray
-    wall_temperature_K: FloatArray
-    inner_temperature_K: FloatArray
-    heat_flux_W_m2: FloatArray | None = None
+    __slots__ = ()
+    _ARRAYS = ("wall_temperature_K", "inner_temperature_K", "heat_flux_W_m2")
+
+    def __init__(self, times_s: FloatArray, wall_temperature_K: FloatArray, inner_temperature_K: FloatArray,
+                 heat_flux_W_m2: FloatArray | None = None, distinct: DistinctPanels | None = None):
+        super().__init__(times_s, distinct, {"wall_temperature_K": wall_temperature_K,
+                                             "inner_temperature_K": inner_temperature_K,
+                                             "heat_flux_W_m2": heat_flux_W_m2})
+
+    @property
+    def wall_temperature_K(self) -> FloatArray:
+        return self._array("wall_temperature_K")
+
+    @property
+    def inner_temperature_K(self) -> FloatArray:
+        return self._array("inner_temperature_K")
+
+    @property
+    def heat_flux_W_m2(self) -> FloatArray | None:
+        return self._array("heat_flux_W_m2")
 
     @property
     def max_wall_temperature_K(self) -> FloatArray:
-        return self.wall_temperature_K.max(axis=0)
+        return self._per_panel(self._stored["wall_temperature_K"].max(axis=0))
 
     @property
     def max_inner_temperature_K(self) -> FloatArray:
-        return self.inner_temperature_K.max(axis=0)
+        return self._per_panel(self._stored["inner_temperature_K"].max(axis=0))
 
     def summary(self) -> dict[str, Any]:
         tw, ti = self.max_wall_temperature_K, self.max_inner_temperature_K
@@ -457,9 +565,17 @@ class ThermalHistory:
             "max_inner_temperature_K": float(ti.max()),
             "hottest_inner_panel": int(ti.argmax()),
         }
-        if self.heat_flux_W_m2 is not None:
-            out["max_heat_flux_W_m2"] = float(np.nanmax(self.heat_flux_W_m2))
+        q = self._stored["heat_flux_W_m2"]
+        if q is not None:
+            out["max_heat_flux_W_m2"] = float(np.nanmax(q))
         return out
+
+    def __getstate__(self):
+        st = self._stored
+        return (self.times_s, st["wall_temperature_K"], st["inner_temperature_K"], st["heat_flux_W_m2"], self.distinct)
+
+    def __setstate__(self, state) -> None:
+        ThermalHistory.__init__(self, *state)
 
 
 # --------------------------------------------------------------------------------------------

@@ -27,41 +27,21 @@ class StageFailure(Exception):
 
 
 def solve_thermal(study: "Study", surface: SurfaceHeating, thickness_m: np.ndarray) -> ThermalHistory:
-    """The thermal stage: each distinct panel once. Panels whose heating columns are the same
-    (``surface.same_as``) and whose TPS is as thick have the same temperatures, so the solver gets one
-    of each (half the panels of a mirrored mesh) and the result is expanded to every panel."""
-    cols, inverse = _distinct_thermal_panels(surface.same_as, thickness_m)
-    tw, q = surface.wall_temperature_K, surface.heat_flux_W_m2
-    if cols is not None:
-        tw, thickness_m = np.take(tw, cols, axis=1), thickness_m[cols]
-        q = np.take(q, cols, axis=1) if getattr(study.thermal, "needs_heat_flux", True) else None
-    history = study.thermal.solve(surface.times_s, tw, thickness_m, study.material,
-                                  initial_temperature_K=study.spec.tps.initial_temperature_K, heat_flux_W_m2=q)
-    if cols is None:
-        return history
-    # a prescribed-wall solver may hand back the wall it was given: then that is the full one
-    outer = (surface.wall_temperature_K if history.wall_temperature_K is tw
-             else np.take(history.wall_temperature_K, inverse, axis=1))
-    return ThermalHistory(times_s=history.times_s, wall_temperature_K=outer,
-                          inner_temperature_K=np.take(history.inner_temperature_K, inverse, axis=1),
-                          heat_flux_W_m2=surface.heat_flux_W_m2)
-
-
-def _distinct_thermal_panels(same_as: np.ndarray | None, thickness_m: np.ndarray):
-    """(columns, inverse) of the distinct thermal problems, or (None, None) if there is nothing to share."""
-    if same_as is None:
-        return None, None
-    same_as = np.asarray(same_as)
-    if same_as.shape != thickness_m.shape or np.all(same_as == np.arange(same_as.size)):
-        return None, None
-    if not np.array_equal(thickness_m, thickness_m[same_as]):
-        return None, None  # a layout that is not symmetric: solve every panel
-    cols = np.flatnonzero(same_as == np.arange(same_as.size))  # the panels that represent their set
-    if not np.array_equal(same_as[same_as], same_as):
-        return None, None  # not a representative map: solve every panel
-    position = np.empty(same_as.size, dtype=np.intp)
-    position[cols] = np.arange(cols.size)
-    return cols, position[same_as]
+    """The thermal stage: each distinct panel once. Panels that share their heating
+    (``surface.distinct``) and have the same TPS thickness have the same temperatures, so the solver
+    gets one of each (half the panels of a mirrored mesh) and the history keeps that sharing."""
+    d = surface.distinct
+    if d is not None and np.array_equal(thickness_m, thickness_m[d.same_as]):
+        stored = surface.stored_arrays()
+        q = stored["heat_flux_W_m2"] if getattr(study.thermal, "needs_heat_flux", True) else None
+        h = study.thermal.solve(surface.times_s, stored["wall_temperature_K"], thickness_m[d.columns], study.material,
+                                initial_temperature_K=study.spec.tps.initial_temperature_K, heat_flux_W_m2=q)
+        return ThermalHistory(h.times_s, h.wall_temperature_K, h.inner_temperature_K,
+                              heat_flux_W_m2=stored["heat_flux_W_m2"], distinct=d)
+    # no sharing (or a layout that is not symmetric): every panel
+    return study.thermal.solve(surface.times_s, surface.wall_temperature_K, thickness_m, study.material,
+                               initial_temperature_K=study.spec.tps.initial_temperature_K,
+                               heat_flux_W_m2=surface.heat_flux_W_m2)
 
 
 def non_finite_fields(obj: Any, prefix: str = "") -> list[str]:
@@ -76,6 +56,8 @@ def non_finite_fields(obj: Any, prefix: str = "") -> list[str]:
         return []
     if isinstance(obj, (float, np.floating)):
         return [] if np.isfinite(obj) else [prefix or "value"]
+    if isinstance(obj, (SurfaceHeating, ThermalHistory)):  # the arrays as stored (per distinct panel)
+        return [n for k, v in obj.stored_arrays().items() for n in non_finite_fields(v, f"{prefix}.{k}" if prefix else k)]
     if isinstance(obj, MassBreakdown):
         return [f"{prefix}.{k}" for k, v in obj.items.items() if not np.isfinite(v)]
     if dataclasses.is_dataclass(obj):
@@ -187,7 +169,7 @@ def objective_values(study: "Study", results: Mapping[str, Any]) -> dict[str, fl
             h = results.get("heating")
             if h is None:
                 raise ValueError("objective 'peak_heat_flux' needs the heating stage")
-            out[name] = float(np.max(h.heat_flux_W_m2))
+            out[name] = h.max_heat_flux_W_m2
         elif q == "max_wall_temperature":
             th = results.get("thermal")
             if th is None:
