@@ -44,20 +44,26 @@ def solve_thermal(study: "Study", surface: SurfaceHeating, thickness_m: np.ndarr
                                heat_flux_W_m2=surface.heat_flux_W_m2)
 
 
-def non_finite_fields(obj: Any, prefix: str = "") -> list[str]:
-    """Names of the float fields/arrays of a result (dataclass, array, number) that hold NaN or inf."""
+def non_finite_fields(obj: Any, prefix: str = "", seen: set[int] | None = None) -> list[str]:
+    """Names of the float fields/arrays of a result (dataclass, array, number) that hold NaN or inf.
+    ``seen``: ids of arrays known to be finite (skipped; finite ones found here are added)."""
     if obj is None:
         return []
     if isinstance(obj, np.ndarray):
+        if seen is not None and id(obj) in seen:
+            return []
         # min and max propagate NaN, and are finite only without inf: two fast reductions instead
         # of a boolean array the size of the panels x times
         if obj.dtype.kind == "f" and obj.size and not (np.isfinite(obj.min()) and np.isfinite(obj.max())):
             return [prefix or "array"]
+        if seen is not None:
+            seen.add(id(obj))
         return []
     if isinstance(obj, (float, np.floating)):
         return [] if np.isfinite(obj) else [prefix or "value"]
     if isinstance(obj, (SurfaceHeating, ThermalHistory)):  # the arrays as stored (per distinct panel)
-        return [n for k, v in obj.stored_arrays().items() for n in non_finite_fields(v, f"{prefix}.{k}" if prefix else k)]
+        return [n for k, v in obj.stored_arrays().items()
+                for n in non_finite_fields(v, f"{prefix}.{k}" if prefix else k, seen)]
     if isinstance(obj, MassBreakdown):
         return [f"{prefix}.{k}" for k, v in obj.items.items() if not np.isfinite(v)]
     if dataclasses.is_dataclass(obj):
@@ -65,7 +71,7 @@ def non_finite_fields(obj: Any, prefix: str = "") -> list[str]:
         for f in dataclasses.fields(obj):
             if f.name in ("params", "info", "events", "design"):
                 continue
-            bad += non_finite_fields(getattr(obj, f.name), f"{prefix}.{f.name}" if prefix else f.name)
+            bad += non_finite_fields(getattr(obj, f.name), f"{prefix}.{f.name}" if prefix else f.name, seen)
         return bad
     return []
 
@@ -94,11 +100,14 @@ def evaluate(study: "Study", design: Mapping[str, float] | None = None) -> Evalu
         finally:
             times[name] = time.perf_counter() - t0
         if check:
-            bad = non_finite_fields(out)
+            bad = non_finite_fields(out, seen=checked)
             if bad:
                 raise StageFailure(name, f"non-finite values in {', '.join(bad[:4])}")
         return out
 
+    # ids of arrays already found finite (a stage may pass one on); safe as ids because every stage's
+    # output stays referenced from ``results`` until the evaluation ends
+    checked: set[int] = set()
     status = "ok"
     try:
         vehicle = None
