@@ -427,13 +427,22 @@ class DistinctPanels:
         return np.take(a, self.inverse, axis=-1)
 
 
+class _PerPanelArray:
+    """Attribute descriptor: a stored array read over every panel ``(T, P)`` (see _PerPanelHistory)."""
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj, owner=None):
+        return self if obj is None else obj._array(self.name)
+
+
 class _PerPanelHistory:
     """(T, P) per-panel arrays, optionally stored once per set of :class:`DistinctPanels` (T, U) and
     expanded to every panel on first access. Stages that understand ``distinct`` (the pipeline's
     thermal stage, the constraints) use the stored arrays and never pay for the expansion."""
 
     __slots__ = ("times_s", "distinct", "_stored", "_full")
-    _ARRAYS: tuple[str, ...] = ()
 
     def __init__(self, times_s: FloatArray, distinct: DistinctPanels | None, arrays: Mapping[str, Any]):
         object.__setattr__(self, "times_s", times_s)
@@ -484,20 +493,14 @@ class SurfaceHeating(_PerPanelHistory):
     """
 
     __slots__ = ("region",)
-    _ARRAYS = ("heat_flux_W_m2", "wall_temperature_K")
 
     def __init__(self, times_s: FloatArray, heat_flux_W_m2: FloatArray, wall_temperature_K: FloatArray,
                  region: NDArray[np.int8], distinct: DistinctPanels | None = None):
         super().__init__(times_s, distinct, {"heat_flux_W_m2": heat_flux_W_m2, "wall_temperature_K": wall_temperature_K})
         object.__setattr__(self, "region", region)
 
-    @property
-    def heat_flux_W_m2(self) -> FloatArray:
-        return self._array("heat_flux_W_m2")
-
-    @property
-    def wall_temperature_K(self) -> FloatArray:
-        return self._array("wall_temperature_K")
+    heat_flux_W_m2 = _PerPanelArray()
+    wall_temperature_K = _PerPanelArray()
 
     @property
     def same_as(self) -> NDArray[np.intp] | None:
@@ -529,7 +532,6 @@ class ThermalHistory(_PerPanelHistory):
     """
 
     __slots__ = ()
-    _ARRAYS = ("wall_temperature_K", "inner_temperature_K", "heat_flux_W_m2")
 
     def __init__(self, times_s: FloatArray, wall_temperature_K: FloatArray, inner_temperature_K: FloatArray,
                  heat_flux_W_m2: FloatArray | None = None, distinct: DistinctPanels | None = None):
@@ -537,17 +539,9 @@ class ThermalHistory(_PerPanelHistory):
                                              "inner_temperature_K": inner_temperature_K,
                                              "heat_flux_W_m2": heat_flux_W_m2})
 
-    @property
-    def wall_temperature_K(self) -> FloatArray:
-        return self._array("wall_temperature_K")
-
-    @property
-    def inner_temperature_K(self) -> FloatArray:
-        return self._array("inner_temperature_K")
-
-    @property
-    def heat_flux_W_m2(self) -> FloatArray | None:
-        return self._array("heat_flux_W_m2")
+    wall_temperature_K = _PerPanelArray()
+    inner_temperature_K = _PerPanelArray()
+    heat_flux_W_m2 = _PerPanelArray()  # None when the solver was not given one
 
     @property
     def max_wall_temperature_K(self) -> FloatArray:
