@@ -2,7 +2,8 @@
 
 The paper's eq. (1) (point mass in the descent plane, spherical non-rotating Earth, inverse-square
 gravity) plus downrange, integrated by a compiled Dormand-Prince 5(4) kernel with event location
-(:mod:`._kernel`). Parachute areas scale linearly with vehicle mass from the Soyuz descent module.
+(:mod:`._kernel`), switching to an L-stable Rosenbrock method for the stiff descent under the open
+main canopy. Parachute areas scale linearly with vehicle mass from the Soyuz descent module.
 """
 from __future__ import annotations
 
@@ -65,7 +66,10 @@ class Planar3DOF(Configurable):
     cut when the next deploys, as Soyuz does.
     Skip-out: climbing back above ``skip_out_altitude_m`` (default: the entry altitude) fails the flight.
     Numerics: ``rtol`` (relative tolerance), ``max_step_s`` (also the output spacing bound),
-    ``time_limit_s``, ``max_steps``. Events: ``mach_2``, ``<name>_deploy``, ``peak_heating``
+    ``time_limit_s``, ``max_steps``; ``stiff_descent`` (default True): once the last parachute is
+    fully open (deploy + fill, + reefed time + fill if reefed) the stiff canopy descent is finished
+    by the L-stable Rosenbrock ode23s (Shampine & Reichelt, SIAM J. Sci. Comput. 18(1), 1997) with
+    the same tolerances, step bound and events; False keeps Dormand-Prince to touchdown. Events: ``mach_2``, ``<name>_deploy``, ``peak_heating``
     (max sqrt(rho) V^3), ``touchdown`` (h = 0), ``skip_out``.
     """
 
@@ -90,6 +94,7 @@ class Planar3DOF(Configurable):
         time_limit_s: float = 20000.0,
         max_steps: int = 200000,
         skip_out_altitude_m: float | None = None,
+        stiff_descent: bool = True,
     ):
         self.entry_altitude_m = entry_altitude_m
         self.entry_velocity_m_s = entry_velocity_m_s
@@ -110,6 +115,8 @@ class Planar3DOF(Configurable):
         self.time_limit_s = time_limit_s
         self.max_steps = max_steps
         self.skip_out_altitude_m = skip_out_altitude_m
+        self.stiff_descent = stiff_descent
+        require(isinstance(stiff_descent, bool), "stiff_descent", stiff_descent, "true or false")
         require(skip_out_altitude_m is None or (is_number(skip_out_altitude_m) and skip_out_altitude_m >= entry_altitude_m),
                 "skip_out_altitude_m", skip_out_altitude_m, "None (the entry altitude) or a height >= entry_altitude_m")
         for name in ("entry_altitude_m", "entry_velocity_m_s", "earth_radius_m", "g0_m_s2",
@@ -215,7 +222,7 @@ class Planar3DOF(Configurable):
         n, ne, status = K.integrate(
             y0, P, h_skip, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, rt, dep,
             bool(self.release_previous_chute), np.array([2.0]), rtol, atol, float(self.max_step_s),
-            float(self.time_limit_s), int(self.max_steps), T, Y, ek, ei, et,
+            float(self.time_limit_s), int(self.max_steps), T, Y, ek, ei, et, K.STIFF_RODAS if self.stiff_descent else K.STIFF_OFF,
         )
         T, Y = T[:n], Y[:n]
         keep = np.concatenate([[True], np.diff(T) > 0])  # an event at a step end repeats the time
