@@ -1,0 +1,115 @@
+"""Pieces of the stiff canopy descent of planar-3dof: analytic Jacobian, 4 x 4 LU, the option, the
+switch time, and the ode23s alternative to RODAS."""
+import numpy as np
+import pytest
+
+import rvw_framework as rvw
+from rvw_framework import AeroTable, MassBreakdown, OptionError
+from rvw_plugins.trajectory import _kernel as K
+from rvw_plugins.trajectory.planar_3dof import _atm_table
+
+MACH = np.array([0.0, 0.8, 1.2, 2.0, 5.0, 10.0, 30.0])
+
+
+def _table(traj, S=40.0):
+    sched = traj.alpha_schedule({})
+    return AeroTable(mach=MACH, alpha_rad=sched(MACH), CL=np.array([0.6, 0.6, 0.55, 0.5, 0.5, 0.5, 0.5]),
+                     CD=np.array([0.15, 0.2, 0.35, 0.45, 0.5, 0.5, 0.5]), Cm=np.zeros(MACH.size), reference_area_m2=S)
+
+
+def _fly(**opts):
+    tr = rvw.create("trajectory", "planar-3dof", **opts)
+    return tr.fly(None, MassBreakdown({"vehicle": 7000.0}), _table(tr), rvw.create("atmosphere", "ussa1976"),
+                  {"alpha_deg": 40.0, "gamma0_deg": -1.5})
+
+
+def _args():
+    h0, dh, lnrho, atab = _atm_table(rvw.create("atmosphere", "ussa1976"), 120e3)
+    mk = MACH[:5]
+    clc = K.pchip_coefficients(mk, np.array([0.6, 0.6, 0.55, 0.5, 0.5]))
+    cdc = K.pchip_coefficients(mk, np.array([0.15, 0.2, 0.35, 0.45, 0.5]))
+    P = np.array([7000.0, 40.0, 6371e3, 9.80665])
+    ch = (np.array([1930.0]), np.array([4.0]), np.array([1.0]), np.array([0.0]), np.array([0.0]), np.array([np.inf]))
+    return (P, h0, dh, lnrho, atab, mk, clc, cdc) + ch
+
+
+@pytest.mark.parametrize("y", [[12.0, -1.5, 7000.0, 1e6], [200.0, -0.3, 15000.0, 1e6], [120.0, -0.8, 3337.0, 2e6],
+                               [300.0, -0.1, 24020.0, 3e6]])
+def test_jacobian_matches_central_differences(y):
+    """Reference: central differences of rhs (step 1e-6 relative): agreement to 1e-6 of the largest entry."""
+    y = np.array(y)
+    a = _args()
+    J = np.empty((4, 4))
+    K.jacobian(100.0, y, J, *a)
+    Jf = np.empty((4, 4))
+    for j in range(4):
+        e = np.zeros(4)
+        e[j] = 1e-6 * max(1.0, abs(y[j]))
+        fp, fm = np.empty(4), np.empty(4)
+        K.rhs(100.0, y + e, fp, *a)
+        K.rhs(100.0, y - e, fm, *a)
+        Jf[:, j] = (fp - fm) / (2 * e[j])
+    scale = np.max(np.abs(Jf), axis=1, keepdims=True)
+    assert np.max(np.abs(J - Jf) / scale) < 1e-6
+
+
+def test_lu4_solves_like_numpy():
+    """Reference: numpy.linalg.solve, on matrices that need row pivoting."""
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        A = rng.normal(size=(4, 4))
+        A[0, 0] = 1e-14  # forces a pivot
+        b = rng.normal(size=4)
+        LU, piv, x = A.copy(), np.empty(4, dtype=np.int64), b.copy()
+        assert K._lu4(LU, piv)
+        K._lus4(LU, piv, x)
+        np.testing.assert_allclose(x, np.linalg.solve(A, b), rtol=1e-9, atol=1e-12)
+    assert not K._lu4(np.zeros((4, 4)), np.empty(4, dtype=np.int64))
+
+
+def test_full_open_time():
+    """deploy + fill (unreefed), deploy + fill + reefed time + fill (reefed); a cut canopy counts to its cut."""
+    fill, rf, rt = np.array([2.0, 4.0]), np.array([1.0, 0.1]), np.array([0.0, 4.0])
+    assert K.full_open_time(fill, rf, rt, np.array([100.0, 150.0]), np.array([np.inf, np.inf])) == 162.0
+    assert K.full_open_time(fill, rf, rt, np.array([100.0, 101.0]), np.array([np.inf, np.inf])) == 113.0
+    assert K.full_open_time(fill, rf, rt, np.array([100.0, 101.0]), np.array([101.0, np.inf])) == 113.0
+    assert K.full_open_time(fill[:1], rf[:1], rt[:1], np.array([100.0]), np.array([np.inf])) == 102.0
+
+
+def test_option_validated_and_stored():
+    assert rvw.create("trajectory", "planar-3dof").stiff_descent is True
+    assert rvw.create("trajectory", "planar-3dof", stiff_descent=False).options()["stiff_descent"] is False
+    with pytest.raises(OptionError, match="stiff_descent"):
+        rvw.create("trajectory", "planar-3dof", stiff_descent="yes")
+
+
+def test_without_parachutes_the_flight_is_unchanged():
+    """No canopy, no switch: the whole flight is bit-identical with the option on and off."""
+    a, b = _fly(parachutes=[], stiff_descent=False), _fly(parachutes=[], stiff_descent=True)
+    assert a.status == b.status == "ok"
+    assert np.array_equal(a.time_s, b.time_s) and np.array_equal(a.velocity_m_s, b.velocity_m_s)
+
+
+def test_released_drogue_and_default_sequence_agree():
+    """Soyuz-like sequence with the drogue cut at main deploy: touchdown V, t, s within 1e-6 of Dormand-Prince."""
+    a, b = _fly(release_previous_chute=True, stiff_descent=False), _fly(release_previous_chute=True)
+    assert a.status == b.status == "ok"
+    for x, y in ((a.velocity_m_s[-1], b.velocity_m_s[-1]), (a.time_s[-1], b.time_s[-1]),
+                 (a.downrange_m[-1], b.downrange_m[-1])):
+        assert y == pytest.approx(x, rel=1e-6)
+    assert abs(b.altitude_m[-1]) < 1e-9
+
+
+def test_ode23s_alternative_agrees(monkeypatch):
+    """Shampine & Reichelt's ode23s (the kernel's STIFF_ODE23S) also agrees with Dormand-Prince to
+    1e-6, but at rtol 1e-8 its order 2 needs more descent steps than RODAS (measured ~1100 vs ~300)."""
+    a = _fly(stiff_descent=False)
+    rodas = _fly()
+    monkeypatch.setattr(K, "STIFF_RODAS", K.STIFF_ODE23S)
+    b = _fly()
+    assert b.status == "ok"
+    assert b.velocity_m_s[-1] == pytest.approx(a.velocity_m_s[-1], rel=1e-6)
+    assert b.time_s[-1] == pytest.approx(a.time_s[-1], rel=1e-6)
+    assert abs(b.altitude_m[-1]) < 1e-9
+    tsw = a.event("main_deploy").time_s + 12.0
+    assert np.sum(b.time_s > tsw) > np.sum(rodas.time_s > tsw)
