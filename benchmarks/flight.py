@@ -2,7 +2,8 @@
 
 Run: python benchmarks/flight.py. A 7 t vehicle, L/D ~ 1, ussa1976, Soyuz-scaled chutes, from
 120 km / 7830 m/s / -1.5 deg to touchdown. Compares with scipy solve_ivp (RK45, same tolerance)
-on the same equations without chutes/events, as the brief's reference figure.
+on the same equations without chutes/events, as the brief's reference figure; and the paper
+study's default design with ``stiff_descent`` off and on (steps per phase, min time of 40 flights).
 """
 from __future__ import annotations
 
@@ -39,6 +40,7 @@ def main() -> None:
         print(f"rtol={rtol:.0e} max_step={max_step:g} s: {dt * 1e3:6.2f} ms/trajectory, {f.time_s.size} samples, "
               f"q_max={s['max_dynamic_pressure_Pa']:.1f} Pa, n_z max={s['max_normal_load_factor']:.4f}, "
               f"touchdown {s['touchdown_velocity_m_s']:.3f} m/s")
+    paper_study()
     try:
         from scipy.integrate import solve_ivp
 
@@ -68,6 +70,43 @@ def main() -> None:
         print(f"scipy solve_ivp RK45 (no chutes, rtol 1e-8): {(time.perf_counter() - t1) * 1e3:6.1f} ms, {sol.t.size} steps")
     except ImportError:  # pragma: no cover
         pass
+
+
+def _min_time(fn, repeats: int) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        t1 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t1)
+    return best
+
+
+def paper_study(repeats: int = 40) -> None:
+    """Default design of studies/paper.yaml: time per flight (min of ``repeats``, the machine's speed
+    drifts) and accepted steps per phase with ``stiff_descent`` off (all Dormand-Prince) and on."""
+    from pathlib import Path
+
+    study = rvw.load_study(Path(__file__).resolve().parents[1] / "studies" / "paper.yaml")
+    d = study.design_space.defaults()
+    ev = study.evaluate(d)
+    full = study.design_space.complete(d)
+    opts = dict(study.trajectory.options())
+    print("paper study, default design "
+          f"(m = {ev.mass.total_kg:.0f} kg, S = {ev.aero.reference_area_m2:.2f} m^2), min of {repeats}:")
+    for stiff in (False, True):
+        tr = rvw.create("trajectory", "planar-3dof", **{**opts, "stiff_descent": stiff})
+        fly = lambda: tr.fly(ev.vehicle, ev.mass, ev.aero, study.atmosphere, full)  # noqa: E731
+        f = fly()
+        dt = _min_time(fly, repeats)
+        T = f.time_s
+        td, tm = f.event("drogue_deploy").time_s, f.event("main_deploy").time_s
+        tsw = tm + 12.0  # main: fill 4 s + reefed 4 s + fill 4 s
+        n = [int(np.sum(T <= td)), int(np.sum((T > td) & (T <= tm))), int(np.sum((T > tm) & (T <= tsw))),
+             int(np.sum(T > tsw))]
+        tdn = f.event("touchdown")
+        print(f"  stiff_descent={stiff!s:5}: {dt * 1e3:6.3f} ms/flight; samples glide {n[0]}, drogue {n[1]}, "
+              f"main inflating {n[2]}, open-canopy descent {n[3]}; touchdown t={tdn.time_s:.9f} s "
+              f"V={tdn.velocity_m_s:.9f} m/s s={f.downrange_m[-1]:.6f} m")
 
 
 if __name__ == "__main__":
