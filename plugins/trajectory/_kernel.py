@@ -653,8 +653,10 @@ def _stiff_descent(method, t, y, f0, hs, P, h_entry, h0, dh, lnrho, atab, mk, cl
     """Continue :func:`integrate` from (t, y), f0 = f(t, y), with ode23s steps to touchdown.
 
     Same weighted RMS error norm, tolerances, step bound and events (touchdown refined by Newton
-    on h, skip-out, the armed Mach events) as the Dormand-Prince path; the step size control uses
-    the exponent 1/3 of the order-2 local error. Returns (n_out, n_ev, status).
+    on h, skip-out, the armed Mach events) as the Dormand-Prince path. ``method``: STIFF_RODAS
+    (order 4, error estimate O(h^4): step exponent 1/4) or STIFF_ODE23S (order 2, error estimate
+    O(h^3): exponent 1/3; at rtol 1e-8 it needs ~4x the steps of RODAS, see the tests).
+    The Jacobian is evaluated once per accepted step and kept over rejections. Returns (n_out, n_ev, status).
     """
     n_me = mach_events.shape[0]
     J = np.empty((4, 4))
