@@ -68,8 +68,10 @@ class Planar3DOF(Configurable):
     Numerics: ``rtol`` (relative tolerance), ``max_step_s`` (also the output spacing bound),
     ``time_limit_s``, ``max_steps``; ``stiff_descent`` (default True): once the last parachute is
     fully open (deploy + fill, + reefed time + fill if reefed) the stiff canopy descent is finished
-    by the L-stable Rosenbrock ode23s (Shampine & Reichelt, SIAM J. Sci. Comput. 18(1), 1997) with
-    the same tolerances, step bound and events; False keeps Dormand-Prince to touchdown. Events: ``mach_2``, ``<name>_deploy``, ``peak_heating``
+    by the L-stable 4th-order Rosenbrock method RODAS (Hairer & Wanner, Solving ODEs II, IV.7) with
+    the same tolerances, step bound and events (touchdown within 1e-8 relative of the explicit
+    path, tested); False keeps Dormand-Prince to touchdown. Events: ``mach_2``, ``<name>_deploy``,
+    ``peak_heating``
     (max sqrt(rho) V^3), ``touchdown`` (h = 0), ``skip_out``.
     """
 
