@@ -1,6 +1,7 @@
 """What every plugin component shares: options introspected from its constructor, clear option errors."""
 from __future__ import annotations
 
+import functools
 import inspect
 from typing import Any
 
@@ -38,16 +39,25 @@ def is_positive(value: Any) -> bool:
 
 def option_names(factory: Any) -> list[str]:
     """The option names of a component: the keyword parameters of its constructor."""
+    try:
+        return list(_option_names(factory))
+    except TypeError:  # an unhashable factory: not cached
+        return list(_option_names.__wrapped__(factory))
+
+
+@functools.lru_cache(maxsize=512)
+def _option_names(factory: Any) -> tuple[str, ...]:
+    # cached: options() is called per evaluation (cache keys), and inspect.signature is slow
     target = factory.__init__ if inspect.isclass(factory) else factory
     try:
         sig = inspect.signature(target)
     except (TypeError, ValueError):
-        return []
-    return [
+        return ()
+    return tuple(
         p.name
         for p in sig.parameters.values()
         if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
-    ]
+    )
 
 
 def option_defaults(factory: Any) -> dict[str, Any]:

@@ -335,8 +335,11 @@ def _peak_heating(hist: FlightHistory) -> FlightEvent | None:
     f = np.sqrt(hist.density_kg_m3) * hist.velocity_m_s**3
     i = int(np.clip(np.nanargmax(f), 1, f.size - 2))
     t3, f3 = hist.time_s[i - 1:i + 2], f[i - 1:i + 2]
-    c = np.polyfit(t3 - t3[1], f3, 2)
-    tp = t3[1] - c[1] / (2 * c[0]) if c[0] < 0 else t3[1]
+    # vertex of the parabola through the three samples (divided differences; unequal spacing)
+    d01 = (f3[1] - f3[0]) / (t3[1] - t3[0])
+    d12 = (f3[2] - f3[1]) / (t3[2] - t3[1])
+    curv = (d12 - d01) / (t3[2] - t3[0])
+    tp = 0.5 * (t3[0] + t3[1]) - d01 / (2.0 * curv) if curv < 0 else t3[1]
     tp = float(np.clip(tp, t3[0], t3[2]))
     return FlightEvent("peak_heating", tp + 0.0, float(np.interp(tp, hist.time_s, hist.altitude_m)),
                        float(np.interp(tp, hist.time_s, hist.velocity_m_s)), float(np.interp(tp, hist.time_s, hist.mach)))
