@@ -185,7 +185,7 @@ class HeatingModel(Configurable):
             linear = _linearisations(corr, cap, flow, site)
             if linear is not None:
                 return linear_radiative_equilibrium(*linear, emissivity, floor, shape)
-            if cap is None and isinstance(corr, SolvesRadiativeEquilibrium):
+            if cap is None and _provides(corr, SolvesRadiativeEquilibrium):
                 t, q = corr.radiative_equilibrium(flow, site, emissivity, floor)
                 return np.broadcast_to(t, shape), np.broadcast_to(q, shape)
             if cap is not None and _fast(corr) and _fast(cap):
@@ -197,7 +197,20 @@ class HeatingModel(Configurable):
 
 
 def _fast(corr: Any) -> bool:
-    return isinstance(corr, (LinearInWallTemperature, SolvesRadiativeEquilibrium))
+    return _provides(corr, LinearInWallTemperature) or _provides(corr, SolvesRadiativeEquilibrium)
+
+
+_PROVIDES: dict[tuple[type, type], bool] = {}
+
+
+def _provides(corr: Any, protocol: type) -> bool:
+    """isinstance(corr, protocol) for a runtime-checkable protocol, cached per class: the check
+    inspects the protocol's members every time (~10 us), several times per region and evaluation."""
+    key = (type(corr), protocol)
+    hit = _PROVIDES.get(key)
+    if hit is None:
+        hit = _PROVIDES[key] = isinstance(corr, protocol)
+    return hit
 
 
 def _combine(a: tuple[np.ndarray, np.ndarray], b: tuple[np.ndarray, np.ndarray], pick) -> tuple[np.ndarray, np.ndarray]:
@@ -271,12 +284,20 @@ def _body_angle_sine(dx, dz, nx, nz):  # pragma: no cover - compiled
 
 
 def distinct_panels(normals: np.ndarray, running_length_m: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-    """(first, inverse): one panel per set of panels with bitwise-equal heating inputs (normal x and
-    z, running length), and for every panel the position of its set in ``first``, so that
-    ``a[first][inverse]`` is ``a`` for those inputs. ``inverse`` is None (and ``first`` every panel,
-    in order) when no two panels are alike."""
+    """(first, inverse): sets of panels with bitwise-equal heating inputs (normal x and z, running
+    length), as one panel per set (``first``, its lowest index) and for every panel the position of
+    its set in ``first``, so that ``a[first][inverse]`` is ``a`` for those inputs. A mesh whose second
+    half repeats the first (a mirrored loft) is paired half to half without sorting; otherwise equal
+    panels are found by sorting. ``inverse`` is None (and ``first`` every panel, in order) when no
+    two panels are alike."""
     n = np.asarray(normals, dtype=float)
     x = np.asarray(running_length_m, dtype=float)
+    half = x.size // 2
+    if x.size and x.size % 2 == 0 and np.array_equal(x[:half], x[half:]) \
+            and np.array_equal(n[:half, 0], n[half:, 0]) and np.array_equal(n[:half, 2], n[half:, 2]):
+        # a mirrored mesh ordered half by half (the lofted shapes): pairs without sorting
+        first = np.arange(half)
+        return first, np.concatenate([first, first])
     order = np.lexsort((n[:, 2], n[:, 0], x))  # three 1-D keys: cheaper than np.unique(axis=0)
     keys = np.stack([x[order], n[order, 0], n[order, 2]])
     new_set = np.r_[True, np.any(keys[:, 1:] != keys[:, :-1], axis=0)]
@@ -391,7 +412,7 @@ def radiative_equilibrium(
 def _linearisations(corr: Any, cap: Any | None, flow: FlowState, site: HeatingSite):
     """(q0, slope, q0_cap, slope_cap) when the correlation (and its cap) declare the linear fast path."""
     fast = [c for c in (corr, cap) if c is not None]
-    if not all(isinstance(c, LinearInWallTemperature) for c in fast):
+    if not all(_provides(c, LinearInWallTemperature) for c in fast):
         return None
     q0, s = corr.linear_in_wall_temperature(flow, site)
     if cap is None:

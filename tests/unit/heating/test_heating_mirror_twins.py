@@ -70,3 +70,16 @@ def test_a_mesh_without_twins_is_solved_panel_by_panel():
     n /= np.linalg.norm(n, axis=1, keepdims=True)
     first, inverse = distinct_panels(n, rng.uniform(0.1, 5.0, 50))
     assert inverse is None and np.array_equal(first, np.arange(50))
+
+
+def test_twins_are_found_in_any_panel_order(evaluation):
+    """The half-to-half shortcut and the general (sorting) search find the same pairs."""
+    _, ev = evaluation
+    mesh = ev.vehicle.mesh
+    perm = np.random.default_rng(5).permutation(mesh.n_panels)
+    first, inverse = distinct_panels(mesh.normals[perm], mesh.running_length_m[perm])
+    assert first.size == mesh.n_panels // 2
+    partner = _mirror_partner(mesh)
+    # panels perm[i] and perm[j] share a set exactly when they are mirror images
+    pos = np.argsort(perm)
+    assert np.array_equal(inverse[pos], inverse[pos[partner]])
