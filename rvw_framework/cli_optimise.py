@@ -52,6 +52,10 @@ def register(app: typer.Typer) -> None:
         from .errors import RvwError
         from .optimise import run_study
 
+        if workers != 1 and dask is None:
+            from .execution import start_worker_server
+
+            start_worker_server()  # its imports overlap with loading the study
         s = _load(study, tuple(plugin or ()))
         dask_arg = True if dask == "local" else dask
         with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),

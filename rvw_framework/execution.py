@@ -228,6 +228,27 @@ class SerialBackend:
         pass
 
 
+#: What the fork server imports once, so forked workers start with it (plugins, numba, pymoo).
+_FORKSERVER_PRELOAD = ("rvw_framework.execution", "rvw_framework.study", "rvw_framework.pipeline",
+                       "rvw_framework.worker_preload")
+
+
+def start_worker_server() -> None:
+    """Start the process pool's fork server now, so its imports (about 1 s) overlap with whatever
+    this process does before its first evaluation (loading the study). Optional: the pool starts it
+    anyway; nothing happens where ``forkserver`` is unavailable or already running."""
+    import multiprocessing as mp
+
+    if "forkserver" not in mp.get_all_start_methods():
+        return
+    single_threaded_workers()  # the server's environment is what every worker inherits
+    ctx = mp.get_context("forkserver")
+    ctx.set_forkserver_preload(list(_FORKSERVER_PRELOAD))
+    from multiprocessing import forkserver
+
+    forkserver.ensure_running()
+
+
 class ProcessBackend:
     """A local process pool. Start method ``forkserver`` where available (safe with the threads numba
     and Dask start, and cheap to replace a dead worker: the server has rvw imported), else ``spawn``."""
@@ -248,7 +269,7 @@ class ProcessBackend:
         self.extra_plugins = tuple(extra_plugins)
         self._ctx = mp.get_context(start_method)
         if start_method == "forkserver":
-            self._ctx.set_forkserver_preload(["rvw_framework.execution", "rvw_framework.study", "rvw_framework.pipeline"])
+            self._ctx.set_forkserver_preload(list(_FORKSERVER_PRELOAD))
         self._pool: ProcessPoolExecutor | None = None
 
     def _executor(self, workers: int | None = None) -> ProcessPoolExecutor:
