@@ -202,6 +202,60 @@ def _event_value(kind, thr, y, h0, dh, lnrho, atab):
 
 
 @njit(cache=True)
+def _earliest_event(n_kinds, y, f0, ynew, fnew, hs, yh, h_entry, me_done, mach_events, next_chute, dep_mach,
+                    h0, dh, lnrho, atab):
+    """(theta, kind, index) of the earliest event crossed in the accepted step (t, t + hs], located
+    by bisection on the cubic Hermite interpolant; kind -1 if none. Kinds 0..n_kinds-1 are looked
+    at (touchdown, skip-out, the armed Mach events, the next chute's deployment Mach); index is
+    the Mach event's, else the next chute's."""
+    nc = dep_mach.shape[0]
+    n_me = mach_events.shape[0]
+    best_th = 2.0
+    best_kind = -1
+    best_idx = -1
+    for kind in range(n_kinds):
+        nsub = n_me if kind == EV_MACH else 1
+        for j in range(nsub):
+            thr = 0.0
+            if kind == EV_SKIP:
+                thr = h_entry
+            elif kind == EV_MACH:
+                if me_done[j]:
+                    continue
+                thr = mach_events[j]
+            elif kind == EV_CHUTE:
+                if next_chute >= nc:
+                    continue
+                thr = dep_mach[next_chute]
+            g0v = _event_value(kind, thr, y, h0, dh, lnrho, atab)
+            g1v = _event_value(kind, thr, ynew, h0, dh, lnrho, atab)
+            if kind == EV_SKIP:
+                crossed = g0v < 0.0 and g1v >= 0.0
+            else:
+                crossed = g0v > 0.0 and g1v <= 0.0
+            if not crossed:
+                continue
+            lo, hi = 0.0, 1.0
+            glo = g0v
+            for _it in range(60):
+                mid = 0.5 * (lo + hi)
+                _hermite(y, f0, ynew, fnew, hs, mid, yh)
+                gm = _event_value(kind, thr, yh, h0, dh, lnrho, atab)
+                if (gm > 0.0) == (glo > 0.0):
+                    lo = mid
+                    glo = gm
+                else:
+                    hi = mid
+                if hi - lo < 1e-13:
+                    break
+            if hi < best_th:
+                best_th = hi
+                best_kind = kind
+                best_idx = j if kind == EV_MACH else next_chute
+    return best_th, best_kind, best_idx
+
+
+@njit(cache=True)
 def integrate(y0, P, h_entry, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, rt, dep_mach, release_prev,
               mach_events, rtol, atol, max_step, t_max, max_steps, T_out, Y_out, ev_kind, ev_index, ev_time,
               stiff_descent=STIFF_OFF):
@@ -280,50 +334,8 @@ def integrate(y0, P, h_entry, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, 
                 break
             continue
         # accepted: look for the earliest event crossing in (t, t + hs]
-        best_th = 2.0
-        best_kind = -1
-        best_idx = -1
-        for kind in range(4):
-            nsub = 1
-            if kind == EV_MACH:
-                nsub = n_me
-            for j in range(nsub):
-                thr = 0.0
-                if kind == EV_SKIP:
-                    thr = h_entry
-                elif kind == EV_MACH:
-                    if me_done[j]:
-                        continue
-                    thr = mach_events[j]
-                elif kind == EV_CHUTE:
-                    if next_chute >= nc:
-                        continue
-                    thr = dep_mach[next_chute]
-                g0v = _event_value(kind, thr, y, h0, dh, lnrho, atab)
-                g1v = _event_value(kind, thr, ynew, h0, dh, lnrho, atab)
-                if kind == EV_SKIP:
-                    crossed = g0v < 0.0 and g1v >= 0.0
-                else:
-                    crossed = g0v > 0.0 and g1v <= 0.0
-                if not crossed:
-                    continue
-                lo, hi = 0.0, 1.0
-                glo = g0v
-                for _it in range(60):
-                    mid = 0.5 * (lo + hi)
-                    _hermite(y, f0, ynew, fnew, hs, mid, yh)
-                    gm = _event_value(kind, thr, yh, h0, dh, lnrho, atab)
-                    if (gm > 0.0) == (glo > 0.0):
-                        lo = mid
-                        glo = gm
-                    else:
-                        hi = mid
-                    if hi - lo < 1e-13:
-                        break
-                if hi < best_th:
-                    best_th = hi
-                    best_kind = kind
-                    best_idx = j if kind == EV_MACH else next_chute
+        best_th, best_kind, best_idx = _earliest_event(4, y, f0, ynew, fnew, hs, yh, h_entry, me_done, mach_events,
+                                                       next_chute, dep_mach, h0, dh, lnrho, atab)
         if best_kind >= 0:
             hev = best_th * hs
             _dp_step(t, y, f0, hev, ytry, ftry, err, K, P, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, rt, t_dep, t_cut)
@@ -650,7 +662,7 @@ def _stiff_step(method, t, y, f0, J, hs, ynew, fnew, err, W, piv, Ks, tmp,
 def _stiff_descent(method, t, y, f0, hs, P, h_entry, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, rt, t_dep, t_cut,
                    mach_events, me_done, rtol, atol, max_step, t_max, max_steps,
                    T_out, Y_out, n_out, ev_kind, ev_index, ev_time, n_ev):
-    """Continue :func:`integrate` from (t, y), f0 = f(t, y), with ode23s steps to touchdown.
+    """Continue :func:`integrate` from (t, y), f0 = f(t, y), with Rosenbrock steps to touchdown.
 
     Same weighted RMS error norm, tolerances, step bound and events (touchdown refined by Newton
     on h, skip-out, the armed Mach events) as the Dormand-Prince path. ``method``: STIFF_RODAS
@@ -658,7 +670,6 @@ def _stiff_descent(method, t, y, f0, hs, P, h_entry, h0, dh, lnrho, atab, mk, cl
     O(h^3): exponent 1/3; at rtol 1e-8 it needs ~4x the steps of RODAS, see the tests).
     The Jacobian is evaluated once per accepted step and kept over rejections. Returns (n_out, n_ev, status).
     """
-    n_me = mach_events.shape[0]
     J = np.empty((4, 4))
     W = np.empty((4, 4))
     piv = np.empty(4, dtype=np.int64)
@@ -705,44 +716,9 @@ def _stiff_descent(method, t, y, f0, hs, P, h_entry, h0, dh, lnrho, atab, mk, cl
                 break
             continue
         # accepted: earliest crossing in (t, t + hs] of touchdown, skip-out, an armed Mach event
-        best_th = 2.0
-        best_kind = -1
-        best_idx = -1
-        for kind in range(3):
-            nsub = n_me if kind == EV_MACH else 1
-            for j in range(nsub):
-                thr = 0.0
-                if kind == EV_SKIP:
-                    thr = h_entry
-                elif kind == EV_MACH:
-                    if me_done[j]:
-                        continue
-                    thr = mach_events[j]
-                g0v = _event_value(kind, thr, y, h0, dh, lnrho, atab)
-                g1v = _event_value(kind, thr, ynew, h0, dh, lnrho, atab)
-                if kind == EV_SKIP:
-                    crossed = g0v < 0.0 and g1v >= 0.0
-                else:
-                    crossed = g0v > 0.0 and g1v <= 0.0
-                if not crossed:
-                    continue
-                lo, hi = 0.0, 1.0
-                glo = g0v
-                for _it in range(60):
-                    mid = 0.5 * (lo + hi)
-                    _hermite(y, f0, ynew, fnew, hs, mid, yh)
-                    gm = _event_value(kind, thr, yh, h0, dh, lnrho, atab)
-                    if (gm > 0.0) == (glo > 0.0):
-                        lo = mid
-                        glo = gm
-                    else:
-                        hi = mid
-                    if hi - lo < 1e-13:
-                        break
-                if hi < best_th:
-                    best_th = hi
-                    best_kind = kind
-                    best_idx = j
+        # (every chute is out: kinds 0-2 only)
+        best_th, best_kind, best_idx = _earliest_event(3, y, f0, ynew, fnew, hs, yh, h_entry, me_done, mach_events,
+                                                       cds.shape[0], cds, h0, dh, lnrho, atab)
         if best_kind >= 0:
             hev = best_th * hs
             _stiff_step(method, t, y, f0, J, hev, ytry, ftry, err, W, piv, Ks, tmp,
@@ -762,7 +738,7 @@ def _stiff_descent(method, t, y, f0, hs, P, h_entry, h0, dh, lnrho, atab, mk, cl
             Y_out[n_out] = y
             n_out += 1
             ev_kind[n_ev] = best_kind
-            ev_index[n_ev] = best_idx if best_kind == EV_MACH else cds.shape[0]
+            ev_index[n_ev] = best_idx
             ev_time[n_ev] = t
             n_ev += 1
             if best_kind == EV_TOUCHDOWN:
