@@ -202,6 +202,19 @@ def _event_value(kind, thr, y, h0, dh, lnrho, atab):
 
 
 @njit(cache=True)
+def _error_norm(err, y, ynew, atol, rtol):
+    """(weighted RMS of the local error estimate, whether the new state is finite)."""
+    en = 0.0
+    finite = True
+    for i in range(4):
+        sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
+        en += (err[i] / sc) ** 2
+        if not np.isfinite(ynew[i]):
+            finite = False
+    return np.sqrt(en / 4.0), finite
+
+
+@njit(cache=True)
 def _earliest_event(n_kinds, y, f0, ynew, fnew, hs, yh, h_entry, me_done, mach_events, next_chute, dep_mach,
                     h0, dh, lnrho, atab):
     """(theta, kind, index) of the earliest event crossed in the accepted step (t, t + hs], located
@@ -313,14 +326,7 @@ def integrate(y0, P, h_entry, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, 
             hs = t_sw - t
             clipped = True
         _dp_step(t, y, f0, hs, ynew, fnew, err, K, P, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, rt, t_dep, t_cut)
-        en = 0.0
-        finite = True
-        for i in range(4):
-            sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
-            en += (err[i] / sc) ** 2
-            if not np.isfinite(ynew[i]):
-                finite = False
-        en = np.sqrt(en / 4.0)
+        en, finite = _error_norm(err, y, ynew, atol, rtol)
         if not finite or not np.isfinite(en):
             if hs < 1e-9:
                 status = NON_FINITE
@@ -695,14 +701,8 @@ def _stiff_descent(method, t, y, f0, hs, P, h_entry, h0, dh, lnrho, atab, mk, cl
             jac_fresh = True
         ok = _stiff_step(method, t, y, f0, J, hs, ynew, fnew, err, W, piv, Ks, tmp,
                          P, h0, dh, lnrho, atab, mk, clc, cdc, cds, fill, rf, rt, t_dep, t_cut)
-        en = 0.0
-        finite = ok
-        for i in range(4):
-            sc = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
-            en += (err[i] / sc) ** 2
-            if not np.isfinite(ynew[i]):
-                finite = False
-        en = np.sqrt(en / 4.0)
+        en, finite = _error_norm(err, y, ynew, atol, rtol)
+        finite = finite and ok
         if not finite or not np.isfinite(en):
             if hs < 1e-9:
                 status = NON_FINITE
