@@ -83,3 +83,23 @@ def test_twins_are_found_in_any_panel_order(evaluation):
     # panels perm[i] and perm[j] share a set exactly when they are mirror images
     pos = np.argsort(perm)
     assert np.array_equal(inverse[pos], inverse[pos[partner]])
+
+
+def test_an_asymmetric_tps_layout_is_conducted_panel_by_panel(evaluation):
+    """Twins share their heating, but with different TPS thicknesses they need their own solves."""
+    from rvw_framework.pipeline import solve_thermal
+
+    study, ev = evaluation
+    thickness = ev.thickness_m.copy()
+    partner = _mirror_partner(ev.vehicle.mesh)
+    one_side = np.flatnonzero(np.arange(thickness.size) < partner)
+    thickness[one_side] *= 1.5
+    shared = solve_thermal(study, ev.heating, thickness)
+    assert shared.distinct is None  # nothing shared
+    h = ev.heating
+    full = study.thermal.solve(h.times_s, h.wall_temperature_K, thickness, study.material,
+                               initial_temperature_K=study.spec.tps.initial_temperature_K,
+                               heat_flux_W_m2=h.heat_flux_W_m2)
+    assert np.array_equal(shared.inner_temperature_K, full.inner_temperature_K)
+    thick, thin = one_side[0], partner[one_side[0]]
+    assert shared.max_inner_temperature_K[thick] < shared.max_inner_temperature_K[thin]
