@@ -59,7 +59,7 @@ def main() -> None:
     te = best_of(lambda: eb.solve(surf.times_s, surf.wall_temperature_K, thick, mat, heat_flux_W_m2=surf.heat_flux_W_m2))
     tab = rvw.create("tps_material", "tabulated")
     tv = best_of(lambda: solver.solve(surf.times_s, surf.wall_temperature_K, thick, tab), n=2)
-    print(f"heating + radiative equilibrium (numpy): {th * 1e3:8.1f} ms")
+    print(f"heating + radiative equilibrium:          {th * 1e3:8.1f} ms")
     print(f"conduction, prescribed wall (numba):     {tc * 1e3:8.1f} ms")
     print(f"conduction, energy balance (numba):      {te * 1e3:8.1f} ms")
     print(f"conduction, tabulated k(T), cp(T):       {tv * 1e3:8.1f} ms")

@@ -470,12 +470,6 @@ class _PerPanelHistory:
         """A per-set reduction ``(U,)`` as a per-panel one ``(P,)``."""
         return reduced if self.distinct is None else self.distinct.expand(reduced)
 
-    def __getstate__(self):
-        return (self.times_s, self.distinct, self._stored)
-
-    def __setstate__(self, state) -> None:
-        _PerPanelHistory.__init__(self, *state)
-
     def __repr__(self) -> str:
         shapes = {k: np.shape(v) for k, v in self._stored.items() if v is not None}
         return f"{type(self).__name__}(times={np.shape(self.times_s)}, stored={shapes}, distinct={self.distinct is not None})"
