@@ -3,9 +3,12 @@
 No correlation lives here; the three correlations (stagnation, windward, leeward) are plugins. The
 model (the paper's section 4, eqs. 4-8):
 
-1. **Time grid.** The flight is resampled (linear interpolation) onto a uniform grid of
+1. **Time grid.** The flight is resampled (linear interpolation) onto a grid of steps of
    ``time_step_s`` from its first state to the ``mach_2`` event (``end="mach_2"``, the paper) or to
-   touchdown (``end="touchdown"``). If the event is missing, the last flight state ends the window.
+   touchdown (``end="touchdown"``), the last step shorter so the grid ends exactly at the event
+   (the inner face is still soaking then; a grid cut at a whole step made the result jump as a
+   design's event time crossed a grid point). If the event is missing, the last flight state ends
+   the window.
 2. **Body angle.** For every panel and time, sin(phi) = -n . d(alpha(t)), n the outward normal and d
    the free-stream direction at the flown angle of attack: phi > 0 faces the flow, pi/2 is normal
    to it.
@@ -273,7 +276,8 @@ def _caps(corr: Any) -> HeatingCapabilities:
 # Pieces (public so tests and other models can reuse them)
 # --------------------------------------------------------------------------------------------
 def heating_times(flight: FlightHistory, time_step_s: float, end: str = "mach_2") -> np.ndarray:
-    """Uniform time grid (s) from the first flight state to the end event (see the module)."""
+    """Time grid (s) from the first flight state to the end event: uniform steps of ``time_step_s``,
+    the last one shorter so the grid ends exactly at the event (see the module)."""
     t = np.asarray(flight.time_s, dtype=float)
     if t.size == 0:
         return np.zeros(0)
@@ -281,7 +285,12 @@ def heating_times(flight: FlightHistory, time_step_s: float, end: str = "mach_2"
     t_end = float(ev.time_s) if ev is not None and np.isfinite(ev.time_s) else float(t[-1])
     t_end = min(max(t_end, t[0]), float(t[-1]))
     n = int(np.floor((t_end - t[0]) / time_step_s + 1e-9)) + 1
-    return t[0] + time_step_s * np.arange(n)
+    grid = t[0] + time_step_s * np.arange(n)
+    # End exactly at the event with one shorter last step: stopping at the last whole step cut the
+    # inner face's soak by up to a step, a jump in the result wherever the event crossed a grid point.
+    if t_end - grid[-1] > 1e-9 * time_step_s:
+        grid = np.append(grid, t_end)
+    return grid
 
 
 def resample_flight(flight: FlightHistory, times: np.ndarray) -> tuple[FlowState, np.ndarray]:

@@ -1,4 +1,6 @@
 """HeatingModel: time grid, regions, body angle, nose cap, radiative equilibrium (eq. 4), options."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -49,12 +51,34 @@ def vehicle():
         {"nose_radius": 0.3, "base_radius": 1.5, "half_angle_deg": 20.0})
 
 
-def test_time_grid_is_uniform_up_to_mach_2_or_touchdown():
+def test_time_grid_is_uniform_and_ends_exactly_at_mach_2_or_touchdown():
     fl = make_flight()
     t = heating_times(fl, 5.0, "mach_2")
-    assert np.allclose(np.diff(t), 5.0) and t[0] == 0.0
-    assert fl.event("mach_2").time_s - 5.0 < t[-1] <= fl.event("mach_2").time_s
+    assert t[0] == 0.0 and np.allclose(np.diff(t)[:-1], 5.0) and 0.0 < np.diff(t)[-1] <= 5.0
+    assert t[-1] == pytest.approx(fl.event("mach_2").time_s, abs=1e-12)
     assert heating_times(fl, 5.0, "touchdown")[-1] == pytest.approx(1500.0)
+
+
+def with_mach_2_at(fl, time_s):
+    return dataclasses.replace(fl, events=(FlightEvent("mach_2", time_s, 40e3, 600.0, 2.0), fl.event("touchdown")))
+
+
+def test_inner_face_peak_is_continuous_in_the_end_time():
+    """Defect (issue 14): the grid stopped at the last whole step before Mach 2, so the soak of the
+    inner face was cut up to a whole step (10 s) early, and a design whose Mach-2 time crossed a grid
+    point jumped by ~1 K in peak inner temperature (a false local optimum for every local search).
+    Ending exactly at the event, a 0.02 s shift of the event moves the result by a 0.02 s soak."""
+    fl = make_flight()
+    thermal = rvw.create("thermal", "implicit-1d", n_nodes=12)
+    li900 = rvw.create("tps_material", "li900")
+    peaks = []
+    for t_end in (999.99, 1000.01):  # either side of a 10 s grid point
+        t = heating_times(with_mach_2_at(fl, t_end), 10.0, "mach_2")
+        assert t[-1] == pytest.approx(t_end, abs=1e-12)
+        wall = 285.0 + 1200.0 * np.exp(-(((t - 500.0) / 200.0) ** 2))[:, None]  # a heat pulse, then soak
+        th = thermal.solve(t, wall, np.array([0.03]), li900)
+        peaks.append(float(th.inner_temperature_K.max()))
+    assert abs(peaks[1] - peaks[0]) < 0.01  # K; the truncated grid gave one more 10 s of soak on one side
 
 
 def test_body_angle_and_regions_of_a_flat_plate_at_incidence():

@@ -308,7 +308,8 @@ def independent_results(veh: VehicleInputs, gamma0_deg: float, **kw) -> dict:
     Tm, T0, Tp = tr.wall(np.array([t_pk - d, t_pk, t_pk + d]))[0]
     curv = -(Tp - 2 * T0 + Tm) / d**2
     grid_loss_T = 0.5 * curv * (0.5 * HEATING_DT) ** 2
-    grid = np.arange(0.0, tr.t_mach2, HEATING_DT)
+    grid = np.arange(0.0, tr.t_mach2, HEATING_DT)  # 10-s steps, the last one shorter: ends at Mach 2
+    grid = np.append(grid, tr.t_mach2) if tr.t_mach2 - grid[-1] > 1e-9 * HEATING_DT else grid
     Tg, qg = tr.wall(grid)
     t_dense = np.arange(0.0, tr.t_end, 0.25)
     t_q, q_max = _peak(lambda t: tr.flow(t)["q"], t_dense)
