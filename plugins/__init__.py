@@ -34,6 +34,7 @@ BUILTIN_PLUGINS: dict[str, str] = {
     "optimisers.pymoo_algorithms": "rvw_plugins.optimisers.pymoo_algorithms",
     "optimisers.refinement": "rvw_plugins.optimisers.refinement",
     "optimisers.design_list": "rvw_plugins.optimisers.design_list",
+    "optimisers.pymoo_constrained": "rvw_plugins.optimisers.pymoo_constrained",
     "quantities.flight": "rvw_plugins.quantities.flight",
     "quantities.thermal": "rvw_plugins.quantities.thermal",
     "quantities.mass": "rvw_plugins.quantities.mass",
