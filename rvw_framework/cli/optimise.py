@@ -211,51 +211,78 @@ def register(app: typer.Typer) -> None:
         seeds: int = typer.Option(5, "--seeds", help="seeds 1..N for every optimiser"),
         budget: int = typer.Option(4000, "--budget", help="evaluations per run"),
         handling: str = typer.Option("penalty", "--handling", help="constraint handling(s), comma-separated: penalty, native, deb, epsilon, stochastic-ranking"),
-        out: Optional[Path] = typer.Option(None, "--out", help="folder for benchmark.json/.csv, convergence.png and the runs"),
-        workers: Optional[int] = typer.Option(None, "--workers", help="runs in parallel (default: all cores)"),
+        out: Optional[Path] = typer.Option(None, "--out", help="benchmark folder: runs/ (one archive per cell), "
+                                           "benchmark.csv, cells.csv, summary.csv, benchmark.json, report.html"),
+        workers: Optional[int] = typer.Option(None, "--workers", help="cells run in parallel on processes (default: all cores)"),
+        dask: Optional[str] = typer.Option(None, "--dask", help="Dask scheduler address (tcp://host:8786), or 'local': "
+                                           "cells one after another, their evaluations on the cluster"),
+        restart: bool = typer.Option(False, "--restart", help="discard the cells already in --out and run every one "
+                                     "again (default: finished cells are kept, killed ones resumed)"),
         plugin: Optional[list[str]] = typer.Option(None, "--plugin", help="extra plugin module or .py file (repeatable)"),
-        as_json: bool = typer.Option(False, "--json", help="print the table as JSON"),
+        no_report: bool = typer.Option(False, "--no-report", help="do not write report.html"),
+        as_json: bool = typer.Option(False, "--json", help="print the summary table as JSON"),
     ) -> None:
-        """Equal-budget comparison of optimisers over seeds: median/spread of best feasible mass, success, speed."""
+        """Equal-budget comparison of optimisers over seeds, resumable: anytime curves, ECDF, rank tests, report."""
+        from rvw_framework.benchmark.runner import run_benchmark
         from rvw_framework.errors import RvwError
-        from rvw_framework.optimisation.driver import run_benchmark
+        from rvw_framework.optimisation.constraint_handling import HANDLINGS
 
         s = _load(study, tuple(plugin or ()))
         names = [n.strip() for n in optimisers.split(",") if n.strip()]
         handlings = [h.strip() for h in handling.split(",") if h.strip()]
-        from rvw_framework.optimisation.constraint_handling import HANDLINGS
-
         bad = [h for h in handlings if h not in HANDLINGS]
         if bad:
             raise typer.BadParameter(f"--handling: {', '.join(bad)}; allowed: {', '.join(HANDLINGS)}")
         out_dir = out if out is not None else s.output_dir / "benchmark"
+        dask_arg = True if dask == "local" else dask
 
-        def on_run(r) -> None:
-            m = "-" if r["best_mass_kg"] is None else f"{r['best_mass_kg']:.2f} kg"
-            err_console.print(f"  {r['optimiser']} ({r['handling']}) seed {r['seed']}: {m}, {r['n_evals']} evals, "
-                              f"{r['wall_time_s']:.1f} s", highlight=False)
+        def on_cell(cell, info) -> None:
+            from rvw_framework.benchmark.measures import read_cell
 
+            c = read_cell(info["run_dir"])
+            m = "-" if c.best_feasible_objective is None else f"{c.best_feasible_objective:.2f}"
+            word = {"finished": "kept (finished before)", "partial": "resumed", "new": "ran"}[info["state"]]
+            err_console.print(f"  {cell.optimiser} ({cell.handling}) seed {cell.seed}: {word}; best feasible "
+                              f"{c.objective} {m}, {c.n_evals} evals, first feasible at "
+                              f"{c.evals_to_first_feasible if c.evals_to_first_feasible is not None else '-'}, "
+                              f"{info['wall_time_s']:.1f} s", highlight=False)
+
+        signalled: list[int] = []
+        previous = _terminate_as_interrupt(signalled)
         try:
-            result = run_benchmark(s, names, seeds, budget, out_dir=out_dir, handlings=handlings, workers=workers,
-                                   extra_plugins=tuple(plugin or ()), on_run=on_run)
+            res = run_benchmark(s, names, seeds, budget, out_dir=out_dir, handlings=handlings, workers=workers,
+                                dask=dask_arg, extra_plugins=tuple(plugin or ()), restart=restart, on_cell=on_cell,
+                                report=not no_report)
+        except KeyboardInterrupt:
+            err_console.print("[yellow]interrupted[/yellow]: finished cells are kept and every evaluation is archived; "
+                              "run the same command again to resume", highlight=False)
+            raise typer.Exit(143 if signalled else 130)
         except RvwError as exc:
             err_console.print(f"[red]error:[/red] {exc}", highlight=False)
             raise typer.Exit(2)
+        finally:
+            _restore_terminate(previous)
+        table = res.summary()
         if as_json:
-            typer.echo(json.dumps(result["table"], indent=2))
+            typer.echo(json.dumps(table, indent=2))
             return
+        obj = res.objective
         t = Table(title=f"{s.name}: {budget} evaluations per run, seeds 1..{seeds}")
-        for col in ("optimiser", "handling", "median mass (kg)", "min..max (kg)", "success", "evals to 1 %",
-                    "worst g (<= 1 feasible)", "wall (s)"):
-            t.add_column(col, justify="left" if col in ("optimiser", "handling") else "right")
+        for col in ("optimiser", f"median best {obj}", "IQR", "feasible runs", "median evals to 1st feasible",
+                    "median feasible share", "median least violation", "wall (s)"):
+            t.add_column(col, justify="left" if col == "optimiser" else "right")
 
         def f(v, fmt="{:.2f}"):
             return "-" if v is None else fmt.format(v)
 
-        for r in result["table"]:
-            t.add_row(r["optimiser"], r["handling"], f(r["median_mass_kg"]),
-                      f"{f(r['min_mass_kg'])}..{f(r['max_mass_kg'])}", f"{r['success_rate']:.0%}",
-                      f"{f(r['median_evals_to_1pct'], '{:.0f}')} ({r['reached_1pct']})",
-                      f(r.get("median_worst_g"), "{:.3f}"), f(r["median_wall_time_s"], "{:.1f}"))
+        for r in table:
+            t.add_row(r["label"], f(r["median_best"]), f(r["iqr_best"]), f"{r['feasible_runs']}/{r['runs']}",
+                      f(r["median_evals_to_first_feasible"], "{:.0f}"), f(r["median_feasibility_rate"], "{:.1%}"),
+                      f(r["median_least_violation"], "{:.3g}"), f(r["median_wall_time_s"], "{:.1f}"))
         console.print(t)
-        console.print(f"written: {out_dir}/benchmark.csv, benchmark.json, convergence.png", highlight=False)
+        for test in res.tests:
+            if test.measure.startswith(("best feasible", "least")):
+                console.print(test.verdict(), highlight=False)
+        console.print(f"written: {out_dir}/benchmark.csv (tidy, one row per optimiser, seed and generation), "
+                      f"cells.csv, summary.csv, benchmark.json, convergence.png"
+                      f"{'' if no_report else ', report.html'}; runs in {out_dir}/runs/", highlight=False)

@@ -18,6 +18,7 @@ Schema (all floats SI; JSON columns hold plain JSON, NaN written as ``null``)::
         design_names     JSON list: the free design variables, in design-vector order
         constraint_names JSON list: the constraints, in the order of the ``g_json`` vectors
         objective_names  JSON list: the objectives, in the order pymoo sees them
+        objective_senses JSON list: "min" or "max" for each objective, in the same order
         started, finished  ISO-8601 UTC times (``finished`` absent while running or after a kill)
         status           "running" | "finished" | "interrupted"
         resumed          number of times the run was resumed

@@ -202,6 +202,7 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
                 config_json=config_json, study_yaml=study.to_yaml(), seed=study.seed, optimiser=opt_name,
                 constraint_handling=problem_probe.mode, design_names=problem_probe.design_names,
                 constraint_names=problem_probe.constraint_names, objective_names=problem_probe.objective_names,
+                objective_senses=[e.sense for e in study.objectives.values()],
                 status="running", resumed=int(meta.get("resumed", "0")) + (1 if resume and meta else 0),
                 **({} if meta.get("started") else {"started": now_iso()}),
             )

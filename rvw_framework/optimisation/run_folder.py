@@ -33,7 +33,7 @@ LOCK_NAME = ".rvw.lock"
 #: The files a run writes in its folder (besides the report, see ``REPORT_FILES``).
 RUN_FILES = (ARCHIVE_NAME, f"{ARCHIVE_NAME}-wal", f"{ARCHIVE_NAME}-shm", BEST_NAME, HISTORY_NAME, STUDY_NAME, LOCK_NAME)
 REPORT_FILES = (REPORT_NAME,)
-BENCHMARK_FILES = ("benchmark.json", "benchmark.csv", "convergence.png", REPORT_NAME)
+BENCHMARK_FILES = ("benchmark.json", "benchmark.csv", "cells.csv", "summary.csv", "convergence.png", REPORT_NAME)
 
 
 class FolderError(RvwError):

@@ -29,7 +29,8 @@ h2{font-size:18px;color:#1f4e79;border-bottom:2px solid #e8eef5;padding-bottom:4
 figure{margin:14px 0;text-align:center}
 figure img{max-width:100%;height:auto;border:1px solid #eee}
 figcaption{font-size:12px;color:#555;margin-top:4px}
-table{border-collapse:collapse;font-size:12px;margin:10px 0}
+.table-wrap{overflow-x:auto;max-width:100%;margin:10px 0}
+table{border-collapse:collapse;font-size:12px;margin:0}
 th,td{border:1px solid #ddd;padding:3px 8px;text-align:right}
 th{background:#eef2f7}
 td:first-child,th:first-child{text-align:left}
@@ -109,7 +110,9 @@ class HtmlReport:
         head = "".join(f"<th>{html.escape(str(h))}</th>" for h in headers)
         body = "".join("<tr>" + "".join(f"<td>{_cell(c)}</td>" for c in row) + "</tr>" for row in rows)
         cap = f"<caption>{html.escape(caption)}</caption>" if caption else ""
-        self.current.parts.append(f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
+        # wrapped so a wide table scrolls inside its section's card instead of spilling out of it
+        self.current.parts.append(f'<div class="table-wrap"><table>{cap}<thead><tr>{head}</tr></thead>'
+                                  f"<tbody>{body}</tbody></table></div>")
 
     def cards(self, items: Sequence[tuple[str, Any]]) -> None:
         """A row of key figures (label, value)."""

@@ -370,39 +370,27 @@ def benchmark_table(groups: Mapping[str, list[RunData]]) -> tuple[list[str], lis
 
 
 def _benchmark_sections(rep: HtmlReport, folder: Path) -> None:
-    rep.section("benchmark", "Optimiser benchmark",
-                "Best feasible mass against the number of evaluations for each optimiser: median over the seeds, "
-                "band between the best and the worst seed; and the comparison table.")
-    groups = _benchmark_runs(folder)
-    if not groups:
+    """The benchmark's sections (:mod:`rvw_framework.benchmark.report`) appended to a run report."""
+    from rvw_framework.benchmark.analysis import load_benchmark
+    from rvw_framework.benchmark.report import add_benchmark_sections
+
+    res = load_benchmark(folder)
+    if not res.cells:
+        rep.section("benchmark", "Optimiser benchmark")
         rep.note(f"No runs found under {folder}.")
         return
-    curves = {label: [(np.array([g.n_evals for g in r.generations], float),
-                       np.array([g.best_feasible_mass_kg for g in r.generations], float)) for r in rs]
-              for label, rs in groups.items()}
-    rep.figure(figures.convergence(curves), "benchmark_convergence")
-    headers, rows = benchmark_table(groups)
-    rep.table(headers, rows)
-    for p in sorted(folder.glob("*.csv")):
-        with p.open(newline="") as fh:
-            table = list(csv.reader(fh))
-        if table:
-            rep.paragraph(f"Table written by the benchmark: {p.name}")
-            rep.table(table[0], table[1:51])
+    add_benchmark_sections(rep, res)
 
 
 def write_benchmark_report(folder: str | Path, out: str | Path | None = None, dpi: int = 100) -> Path:
-    """A report of a benchmark folder alone (convergence plot and table); default ``folder/report.html``."""
+    """A report of a benchmark folder alone (:mod:`rvw_framework.benchmark.report`); default ``folder/report.html``."""
+    from rvw_framework.benchmark.report import write_benchmark_report as write
+
     folder = Path(folder)
     if not is_benchmark_dir(folder):
         raise FolderError(f"{folder} is not a folder written by `rvw benchmark` (no rvw manifest.json of kind "
                           "benchmark, no benchmark.json beside runs/); rvw report gathers runs only from those")
-    out = Path(out) if out is not None else folder / REPORT_NAME
-    _prepare_output(out)
-    rep = HtmlReport(f"rvw benchmark report: {folder.name}", [f"folder: {folder.resolve()}"],
-                     figures_dir=out.parent / FIGURES_DIR, dpi=dpi)
-    _benchmark_sections(rep, folder)
-    return _finish_output(rep, out)
+    return write(folder, out, dpi=dpi)
 
 
 def report_paths(html_path: Path) -> Iterable[Path]:
