@@ -197,18 +197,23 @@ def run_benchmark(study: "Study", optimisers: Sequence[str], seeds: int | Sequen
                 from concurrent.futures import ProcessPoolExecutor, as_completed
 
                 single_threaded_workers()
-                with ProcessPoolExecutor(max_workers=min(n_workers, len(todo)), mp_context=mp.get_context("spawn"),
-                                         initializer=_pool_init) as pool:
+                pool = ProcessPoolExecutor(max_workers=min(n_workers, len(todo)), mp_context=mp.get_context("spawn"),
+                                           initializer=_pool_init)
+                try:
                     futs = {pool.submit(run_cell, c.config, str(c.run_dir), tuple(extra_plugins)): c for c in todo}
-                    try:
-                        for f in as_completed(futs):
-                            info = f.result()
-                            if on_cell:
-                                on_cell(futs[f], info)
-                    except BaseException:
-                        for f in futs:
-                            f.cancel()
-                        raise
+                    for f in as_completed(futs):
+                        info = f.result()
+                        if on_cell:
+                            on_cell(futs[f], info)
+                except BaseException:
+                    # Ctrl-C, SIGTERM or a failed cell: stop the running cells now rather than wait
+                    # for them (the pool's own shutdown would); their archives keep every finished
+                    # evaluation and the next run resumes them
+                    for proc in list(getattr(pool, "_processes", {}).values()):
+                        proc.terminate()
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    raise
+                pool.shutdown(wait=True)
     finally:
         if local_cluster is not None:
             local_cluster.close()

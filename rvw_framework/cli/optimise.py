@@ -210,7 +210,8 @@ def register(app: typer.Typer) -> None:
         optimisers: str = typer.Option("paper-ga,ga,de,cmaes", "--optimisers", help="comma-separated optimiser names"),
         seeds: int = typer.Option(5, "--seeds", help="seeds 1..N for every optimiser"),
         budget: int = typer.Option(4000, "--budget", help="evaluations per run"),
-        handling: str = typer.Option("penalty", "--handling", help="constraint handling(s), comma-separated: penalty, native, deb, epsilon, stochastic-ranking"),
+        handling: Optional[str] = typer.Option(None, "--handling", help="constraint handling(s), comma-separated: penalty, "
+                                               "native, deb, epsilon, stochastic-ranking (default: the study's own)"),
         out: Optional[Path] = typer.Option(None, "--out", help="benchmark folder: runs/ (one archive per cell), "
                                            "benchmark.csv, cells.csv, summary.csv, benchmark.json, report.html"),
         workers: Optional[int] = typer.Option(None, "--workers", help="cells run in parallel on processes (default: all cores)"),
@@ -229,7 +230,11 @@ def register(app: typer.Typer) -> None:
 
         s = _load(study, tuple(plugin or ()))
         names = [n.strip() for n in optimisers.split(",") if n.strip()]
-        handlings = [h.strip() for h in handling.split(",") if h.strip()]
+        if handling is None:
+            own = s.spec.optimiser.constraint_handling if s.spec.optimiser is not None else "penalty"
+            handlings = [own]
+        else:
+            handlings = [h.strip() for h in handling.split(",") if h.strip()]
         bad = [h for h in handlings if h not in HANDLINGS]
         if bad:
             raise typer.BadParameter(f"--handling: {', '.join(bad)}; allowed: {', '.join(HANDLINGS)}")

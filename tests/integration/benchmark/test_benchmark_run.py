@@ -241,3 +241,49 @@ def test_report_renders_in_headless_chromium(bench, tmp_path):
     # untouched (main is at most 1040 px wide and centred, so at 1000 px the 8 px edge is margin)
     edge = a[150:, W - 6:W - 1]
     assert (np.abs(edge - [0xF4, 0xF5, 0xF7]).max(axis=-1) < 4).mean() > 0.97
+
+
+def test_terminated_benchmark_resumes_to_the_uninterrupted_result(tmp_path):
+    """SIGTERM to `rvw benchmark --workers 2` mid-run: it stops at once (exit 143) leaving partial
+    cells; the same command again completes them to exactly the archives of an uninterrupted run."""
+    import signal
+    import sys
+    import time
+
+    cfg = toy.config(optimiser={"use": "de", "pop_size": 20, "max_evaluations": 200, "constraint_handling": "native"})
+    cfg["trajectory"] = {"use": "toy-trajectory", "delay_s": 0.02}   # slow enough to be cut mid-cell
+    study_file = tmp_path / "toy.yaml"
+    study_file.write_text(yaml.safe_dump(cfg))
+    cmd = [sys.executable, "-m", "rvw_framework", "benchmark", str(study_file), "--optimisers", "de,ga",
+           "--seeds", "1", "--budget", "200", "--plugin", str(TOY), "--workers", "2", "--no-report"]
+    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "cut")], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    archives = [tmp_path / "cut" / "runs" / n / "archive.sqlite" for n in ("de-native-seed1", "ga-native-seed1")]
+
+    def n_rows(p: Path) -> int:
+        try:
+            with sqlite3.connect(p) as db:
+                return db.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
+        except sqlite3.Error:
+            return 0
+
+    for _ in range(1200):
+        if all(p.exists() and n_rows(p) >= 30 for p in archives):
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err
+    assert "run the same command again to resume" in " ".join(err.split())
+    cut_rows = [n_rows(p) for p in archives]
+    assert all(0 < n < 200 for n in cut_rows)
+    res = subprocess.run(cmd + ["--out", str(tmp_path / "cut")], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert res.stderr.count("resumed") == 2
+    study = Study.from_config(cfg, registry=registry_with([str(TOY)]))
+    run_benchmark(study, ["de", "ga"], 1, 200, out_dir=tmp_path / "ref", handlings=["native"], workers=1,
+                  extra_plugins=[str(TOY)], report=False)
+    for n in ("de-native-seed1", "ga-native-seed1"):
+        assert _archive(tmp_path / "cut" / "runs" / n) == _archive(tmp_path / "ref" / "runs" / n)
+    cut, ref = (pd.read_csv(tmp_path / d / "benchmark.csv").drop(columns="wall_time_s") for d in ("cut", "ref"))
+    assert cut.equals(ref)
