@@ -123,8 +123,11 @@ class DesignSpace:
             raise InvalidDesign(f"a design is a mapping of variable name -> value; got {short_repr(design)}")
         unknown = [str(k) for k in design if k not in self.names]
         if unknown:
+            from rvw_framework.suggest import did_you_mean
+
             raise UnknownDesignVariable(
-                f"unknown design variable(s) {', '.join(map(short_repr, unknown))}; available: {', '.join(self.names)}")
+                "unknown design variable(s) " + ", ".join(short_repr(k) + did_you_mean(k, self.names) for k in unknown)
+                + f"; available: {', '.join(self.names)}")
         problems, outside = [], False
         for k, val in design.items():
             v = self[k]

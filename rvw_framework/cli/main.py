@@ -84,7 +84,11 @@ def design_from_options(study, design_file: Path | None, assignments: list[str] 
     design.update(parse_assignments(assignments))
     unknown = [k for k in design if k not in study.design_space.names]
     if unknown:
-        _fail(f"unknown design variable(s) {', '.join(unknown)}; available: {', '.join(study.design_space.names)}", 2)
+        from rvw_framework.suggest import did_you_mean
+
+        names = study.design_space.names
+        _fail("unknown design variable(s) " + ", ".join(f"{k!r}{did_you_mean(k, names)}" for k in unknown)
+              + f"; available: {', '.join(names)}", 2)
     return design
 
 

@@ -24,6 +24,7 @@ from rvw_framework.evaluation.quantities import ConstraintSpec, ObjectiveSpec, m
 from rvw_framework.design_space import DesignSpace, Variable
 from rvw_framework.errors import StudyError, UnknownComponent
 from rvw_framework.plugin.registry import Registry, get_registry
+from rvw_framework.suggest import did_you_mean
 from rvw_framework.evaluation.budget import memory_problems
 from rvw_framework.evaluation.safe_yaml import InputRefused, parse_yaml, read_text, short_repr
 
@@ -301,7 +302,8 @@ def load_design_file(path: str | Path, space: DesignSpace | None = None) -> dict
     out: dict[str, float] = {}
     for k, v in data.items():
         if space is not None and k not in space.names:
-            problems.append((f"design.{k}", f"unknown design variable; available: {', '.join(space.names)}"))
+            problems.append((f"design.{k}", f"unknown design variable{did_you_mean(k, space.names)}; "
+                                            f"available: {', '.join(space.names)}"))
             continue
         if not is_number(v):
             problems.append((f"design.{k}", f"value {short_repr(v)} is not allowed: a finite number"))
@@ -335,6 +337,39 @@ def _path(loc: tuple[Any, ...]) -> str:
     return "".join(parts) or "<root>"
 
 
+def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The pydantic model that validates the mapping at ``loc`` (a path from the study's root), or
+    None (a plugin slot's options, a free mapping): for the keys a misspelt key may have meant."""
+    import typing
+
+    def models_in(tp: Any) -> list[type[BaseModel]]:
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            return [tp]
+        return [m for a in typing.get_args(tp) for m in models_in(a)]
+
+    model: type[BaseModel] | None = StudySpec
+    i = 0
+    while i < len(loc) and model is not None:
+        f = model.model_fields.get(str(loc[i]))
+        if f is None:
+            return None
+        tp = f.annotation
+        if typing.get_origin(tp) is dict or any(typing.get_origin(a) is dict for a in typing.get_args(tp)):
+            i += 1  # a mapping of names (design.<variable>, constraints.<name>): skip the name
+            dict_tp = tp if typing.get_origin(tp) is dict else next(a for a in typing.get_args(tp) if typing.get_origin(a) is dict)
+            tp = typing.get_args(dict_tp)[1]
+        found = models_in(tp)
+        model = found[0] if found else None
+        i += 1
+    return model
+
+
+def _allowed_keys(loc: tuple[Any, ...]) -> list[str]:
+    """The keys allowed in the mapping at ``loc`` (see :func:`_model_at`); [] when unknown."""
+    model = _model_at(loc)
+    return list(model.model_fields) if model is not None else []
+
+
 def _pydantic_problems(exc: ValidationError) -> list[tuple[str, str]]:
     out = []
     for err in exc.errors():
@@ -345,7 +380,10 @@ def _pydantic_problems(exc: ValidationError) -> list[tuple[str, str]]:
         if err["type"] == "missing":
             msg = "required section/field is missing"
         elif err["type"] == "extra_forbidden":
-            msg = f"unknown key (value {short_repr(err.get('input'))}); not allowed here"
+            allowed = _allowed_keys(loc[:-1])
+            hint = did_you_mean(str(loc[-1]), allowed) if loc else ""
+            msg = (f"unknown key (value {short_repr(err.get('input'))}){hint}; not allowed here"
+                   + (f"; allowed: {', '.join(allowed)}" if allowed and not hint else ""))
         elif "input" in err and not isinstance(err["input"], dict):
             msg = f"{msg} (got {short_repr(err['input'])})"
         out.append((_path(loc), msg))
@@ -412,7 +450,8 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
         if complete and declared and isinstance(config.get("design"), dict):
             for name in config["design"]:
                 if name not in declared:
-                    problems.append((f"design.{name}", f"unknown design variable; available: {', '.join(sorted(declared))}"))
+                    problems.append((f"design.{name}", f"unknown design variable{did_you_mean(name, declared)}; "
+                                                       f"available: {', '.join(sorted(declared))}"))
         raise StudyError(problems, source) from None
 
     atmosphere = build("atmosphere", spec.atmosphere, "atmosphere")
@@ -439,7 +478,14 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
             try:
                 from rvw_framework.evaluation.heating import HeatingModel
 
-                heating = construct(HeatingModel, {**corr, **spec.heating.options})
+                from rvw_framework.plugin.component import option_names
+
+                allowed = [n for n in option_names(HeatingModel) if n not in corr]
+                bad = [OptionError(k, v, f"not an option of the heating section{did_you_mean(k, allowed)}; options: "
+                                         f"stagnation, windward, leeward, {', '.join(allowed)}")
+                       for k, v in spec.heating.options.items() if k not in allowed]
+                heating = construct(HeatingModel, {**corr, **{k: v for k, v in spec.heating.options.items()
+                                                             if k in allowed}}, bad)
             except OptionError as exc:
                 problems.extend((f"heating.{e.option}", str(e)) for e in getattr(exc, "errors", [exc]))
             except (TypeError, ValueError) as exc:
@@ -501,7 +547,8 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
         problems.append(("design", str(exc)))
     for name, o in spec.design.items():
         if name not in space.names:
-            problems.append((f"design.{name}", f"unknown design variable; available: {', '.join(space.names) or '(none)'}"))
+            problems.append((f"design.{name}", f"unknown design variable{did_you_mean(name, space.names)}; "
+                                               f"available: {', '.join(space.names) or '(none)'}"))
             continue
         try:
             space = space.with_overrides({name: o.model_dump()})

@@ -21,6 +21,7 @@ from rvw_framework.plugin import hookspecs
 from rvw_framework.plugin.component import OptionError, construct, option_names
 from rvw_framework.jsonsafe import json_safe
 from rvw_framework.errors import RvwError, UnknownComponent
+from rvw_framework.suggest import did_you_mean
 from rvw_framework.plugin.component import Component, normalise_name
 
 ENTRY_POINT_GROUP = "rvw"
@@ -168,7 +169,8 @@ class Registry:
         key = normalise_name(str(name))
         if key not in comps:
             avail = ", ".join(self.names(kind)) or "(none registered)"
-            raise UnknownComponent(f"unknown {kind} {name!r}; available: {avail}")
+            hint = did_you_mean(name, comps)  # aliases count: they are accepted names
+            raise UnknownComponent(f"unknown {kind} {name!r}{hint}; available: {avail}")
         return comps[key]
 
     def create(self, kind: str, name: str, **options: Any) -> Any:
@@ -177,8 +179,9 @@ class Registry:
         allowed = option_names(comp.factory)
         unknown: list[OptionError] = []
         if not _accepts_var_kwargs(comp.factory):
-            unknown = [OptionError(key, options[key], f"not an option of {kind} {comp.name!r}; "
-                                   f"options: {', '.join(allowed) or '(none)'}") for key in options if key not in allowed]
+            unknown = [OptionError(key, options[key], f"not an option of {kind} {comp.name!r}"
+                                   f"{did_you_mean(key, allowed)}; options: {', '.join(allowed) or '(none)'}")
+                       for key in options if key not in allowed]
             options = {k: v for k, v in options.items() if k in allowed}
         # every bad option at once (OptionErrors for several), unknown keys included
         return construct(comp.factory, options, unknown)
@@ -195,10 +198,20 @@ class Registry:
         return out
 
 
+#: Study sections whose slots hold components of other kinds (a kind asked for by its section's name).
+_SECTION_KINDS = {
+    "tps": ("tps_material (tps.material)", "thickness_law (tps.layout)", "thermal (tps.thermal)"),
+    "vehicle": ("shape (vehicle.shape)",),
+}
+
+
 def _check_kind(kind: str) -> str:
     k = normalise_name(kind).replace("-", "_")
     if k not in hookspecs.KINDS:
-        raise UnknownComponent(f"unknown plugin kind {kind!r}; kinds: {', '.join(hookspecs.KINDS)}")
+        sections = _SECTION_KINDS.get(k)
+        hint = (f" (the study section {k!r} holds the kinds " + ", ".join(sections) + ")" if sections
+                else did_you_mean(kind, hookspecs.KINDS))
+        raise UnknownComponent(f"unknown plugin kind {kind!r}{hint}; kinds: {', '.join(hookspecs.KINDS)}")
     return k
 
 
