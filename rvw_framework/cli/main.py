@@ -41,11 +41,16 @@ def _fail(msg: str, code: int = 1) -> None:
     raise typer.Exit(code)
 
 
-def _load(study_path: Path):
+#: --set help shared by the commands that take it.
+SET_HELP = ("section.key=value: override a study key (optimiser.generations=10, heating.time_step_s=5; the value "
+            "is YAML), repeatable")
+
+
+def _load(study_path: Path, overrides: list[str] | tuple[str, ...] = ()):
     from rvw_framework.evaluation.study import load_study
 
     try:
-        return load_study(study_path)
+        return load_study(study_path, overrides=tuple(overrides))
     except StudyError as exc:
         _print_study_error(exc)
         raise typer.Exit(2)
@@ -55,6 +60,13 @@ def _print_study_error(exc: StudyError) -> None:
     err_console.print(f"[red]{exc.source}: {len(exc.problems)} problem(s)[/red]", highlight=False)
     for path, msg in exc.problems:
         err_console.print(f"  [bold]{path}[/bold]: {msg}", highlight=False)
+
+
+def study_overrides(items: list[str] | None, allow_design: bool) -> tuple[list[str], list[str]]:
+    """(study-key items, design items) of the --set values (bad items are reported when the study loads)."""
+    from rvw_framework.evaluation.overrides import split_overrides
+
+    return split_overrides(items, allow_design)
 
 
 def parse_assignments(items: list[str] | None) -> dict[str, float]:
@@ -122,9 +134,10 @@ def plugins_cmd(
 
 
 @app.command("validate")
-def validate_cmd(study: Path = typer.Argument(..., help="study YAML file")) -> None:
+def validate_cmd(study: Path = typer.Argument(..., help="study YAML file"),
+                 set_: Optional[list[str]] = typer.Option(None, "--set", help=SET_HELP)) -> None:
     """Validate a study file; print every problem (with its YAML path) and exit non-zero if any."""
-    s = _load(study)
+    s = _load(study, study_overrides(set_, allow_design=False)[0])
     free = len(s.design_space.free)
     console.print(
         f"[green]ok[/green]: {study} — study {s.name!r}, {len(s.design_space.variables)} design variables "
@@ -137,7 +150,8 @@ def validate_cmd(study: Path = typer.Argument(..., help="study YAML file")) -> N
 def evaluate_cmd(
     study: Path = typer.Argument(..., help="study YAML file"),
     design: Optional[Path] = typer.Option(None, "--design", help="design file (JSON or YAML: name -> value)"),
-    set_: Optional[list[str]] = typer.Option(None, "--set", help="name=value, repeatable (overrides --design)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="name=value: a design variable (overrides --design), "
+                                             "or section.key=value: a study key (the value is YAML); repeatable"),
     as_json: bool = typer.Option(False, "--json", help="machine-readable output"),
     report: Optional[Path] = typer.Option(None, "--report", help="also write an HTML report of this design"),
     compare: Optional[Path] = typer.Option(None, "--compare", help="a second design (design file, or a run folder: "
@@ -153,8 +167,9 @@ def evaluate_cmd(
     from rvw_framework.errors import InvalidDesign
     from rvw_framework.evaluation.diagnosis import diagnose
 
-    s = _load(study)
-    d = design_from_options(s, design, set_)
+    study_set, design_set = study_overrides(set_, allow_design=True)
+    s = _load(study, study_set)
+    d = design_from_options(s, design, design_set)
     try:
         ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
         other = None

@@ -13,19 +13,20 @@ console = Console()
 err_console = Console(stderr=True)
 
 
-def _load(path: Path, plugins: tuple[str, ...] = ()):
-    """Load a study; ``plugins`` (module names or .py files) are registered first, here and in workers."""
+def _load(path: Path, plugins: tuple[str, ...] = (), overrides: tuple[str, ...] = ()):
+    """Load a study; ``plugins`` (module names or .py files) are registered first, here and in workers;
+    ``overrides``: --set section.key=value items."""
     if not plugins:
         from rvw_framework.cli.main import _load as load
 
-        return load(path)
+        return load(path, overrides)
     from rvw_framework.cli.main import _print_study_error
     from rvw_framework.errors import StudyError
     from rvw_framework.optimisation.execution import registry_with
     from rvw_framework.evaluation.study import load_study
 
     try:
-        return load_study(path, registry=registry_with(plugins))
+        return load_study(path, registry=registry_with(plugins), overrides=overrides)
     except StudyError as exc:
         _print_study_error(exc)
         raise typer.Exit(2)
@@ -120,6 +121,8 @@ def register(app: typer.Typer) -> None:
         no_report: bool = typer.Option(False, "--no-report", help="do not write RUN/report.html at the end"),
         warm_start: Optional[Path] = typer.Option(None, "--warm-start", help="design file, or an earlier run folder "
                                                   "(its best designs): put first in the starting population"),
+        set_: Optional[list[str]] = typer.Option(None, "--set", help="section.key=value: override a study key "
+                                                 "(optimiser.generations=10; the value is YAML), repeatable"),
     ) -> None:
         """Optimise a study; every evaluation goes to RUN/archive.sqlite, plus best.json, history.csv, study.yaml."""
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -131,7 +134,9 @@ def register(app: typer.Typer) -> None:
             from rvw_framework.optimisation.execution import start_worker_server
 
             start_worker_server()  # its imports overlap with loading the study
-        s = _load(study, tuple(plugin or ()))
+        from rvw_framework.cli.main import study_overrides
+
+        s = _load(study, tuple(plugin or ()), tuple(study_overrides(set_, allow_design=False)[0]))
         if warm_start is not None:
             s = _with_warm_start(s, warm_start, tuple(plugin or ()))
         dask_arg = True if dask == "local" else dask

@@ -259,8 +259,11 @@ class Study:
         return compose(dict(config), source, registry)
 
 
-def load_study(path: str | Path, registry: Registry | None = None) -> Study:
-    """Load, validate and compose a study file; raises StudyError listing every problem."""
+def load_study(path: str | Path, registry: Registry | None = None, overrides: list[str] | tuple[str, ...] = ()) -> Study:
+    """Load, validate and compose a study file; raises StudyError listing every problem.
+
+    overrides: ``path=value`` items (``optimiser.generations=10``) set before validation (see
+    :mod:`rvw_framework.evaluation.overrides`); the study's config then holds them."""
     path = Path(path)
     try:
         text = read_text(path)
@@ -274,6 +277,17 @@ def load_study(path: str | Path, registry: Registry | None = None) -> Study:
         raise StudyError([("<yaml>", str(exc))], str(path)) from None
     if not isinstance(config, dict):
         raise StudyError([("<root>", f"a study is a mapping of sections; got {type(config).__name__}")], str(path))
+    if overrides:
+        from rvw_framework.evaluation.overrides import apply_overrides
+
+        config = apply_overrides(config, overrides, source=f"{path} --set")
+        set_keys = [item.split("=", 1)[0].strip() for item in overrides]
+        try:
+            return compose(config, str(path), registry)
+        except StudyError as exc:  # say which problems come from the command line, not the file
+            exc.problems = [(p, m + " (set by --set)" if any(p == k or p.startswith(k + ".") for k in set_keys) else m)
+                            for p, m in exc.problems]
+            raise StudyError(exc.problems, exc.source) from None
     return compose(config, str(path), registry)
 
 
