@@ -318,6 +318,14 @@ class FlightEvent:
     velocity_m_s: float
     mach: float
 
+    #: An event altitude within this of zero is zero: the residual of locating a level crossing
+    #: (touchdown at h = 0 comes out as e.g. -5e-18 m), not a height worth printing.
+    ZERO_ALTITUDE_M = 1.0e-6
+
+    def __post_init__(self) -> None:
+        if abs(self.altitude_m) < self.ZERO_ALTITUDE_M:
+            object.__setattr__(self, "altitude_m", 0.0)  # also turns -0.0 into 0.0
+
 
 @dataclass(frozen=True)
 class FlightHistory:
@@ -401,14 +409,14 @@ class FlightHistory:
         out: dict[str, Any] = {"status": self.status, "mass_kg": self.mass_kg}
         if self.time_s.size == 0:
             return out
-        for key, arr in (
-            ("dynamic_pressure_Pa", self.dynamic_pressure_Pa),
-            ("normal_load_factor", self.normal_load_factor),
-            ("total_load_factor", self.total_load_factor),
+        for name, unit, arr in (
+            ("dynamic_pressure", "_Pa", self.dynamic_pressure_Pa),
+            ("normal_load_factor", "", self.normal_load_factor),
+            ("total_load_factor", "", self.total_load_factor),
         ):
             i = int(np.nanargmax(arr))
-            out[f"max_{key}"] = float(arr[i])
-            out[f"time_of_max_{key}_s"] = float(self.time_s[i])
+            out[f"max_{name}{unit}"] = float(arr[i])
+            out[f"time_of_max_{name}_s"] = float(self.time_s[i])  # a time: the unit is s, not the value's
         td = self.event("touchdown")
         out["touchdown_velocity_m_s"] = float(td.velocity_m_s) if td else float("nan")
         out["flight_time_s"] = float(self.time_s[-1])

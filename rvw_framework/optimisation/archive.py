@@ -125,6 +125,25 @@ _EVAL_COLUMNS = (
 )
 
 
+
+#: Keys of ``Evaluation.summary()`` renamed since archives began storing it (old -> new); archives
+#: keep what they were written with, so a reader of ``summary_json`` upgrades it with
+#: :func:`upgrade_summary`.
+RENAMED_SUMMARY_KEYS: dict[str, dict[str, str]] = {
+    "flight": {"time_of_max_dynamic_pressure_Pa_s": "time_of_max_dynamic_pressure_s"},
+}
+
+
+def upgrade_summary(summary: Mapping[str, Any] | None) -> dict[str, Any]:
+    """An archived ``summary_json`` (decoded) with its keys renamed to the current names
+    (:data:`RENAMED_SUMMARY_KEYS`); a current summary comes back unchanged."""
+    out = dict(summary or {})
+    for section, renames in RENAMED_SUMMARY_KEYS.items():
+        part = out.get(section)
+        if isinstance(part, dict):
+            out[section] = {renames.get(k, k): v for k, v in part.items()}
+    return out
+
 class ArchiveDamaged(RvwError):
     """The archive file cannot be trusted: unreadable, or rows whose checksum does not match."""
 
