@@ -45,6 +45,8 @@ class GenerationStats:
     wall_time_s: float
     evals_per_s: float
     progress: float  # 0..1 of the termination
+    #: the least-violating design so far (smallest sum of constraint excesses), while nothing is feasible
+    least_violating_design: dict[str, float] | None = None
 
 
 @dataclass
@@ -345,6 +347,8 @@ def _stats(gen: int, ev: ArchivedEvaluator, batch: list[dict[str, Any]], t_start
         best_design=None if best is None else dict(best["design"]),
         best_objectives=None if best is None else dict(best["objectives"]),
         wall_time_s=wall, evals_per_s=ev.n_new / wall if wall > 0 else 0.0, progress=min(max(perc, 0.0), 1.0),
+        least_violating_design=None if best is not None or ev.least_violating is None
+        else dict(ev.least_violating["design"]),
     )
 
 
@@ -379,11 +383,15 @@ def _write_outputs(folder: RunFolder, result: RunResult, study: "Study", opt_nam
     names = study.design_space.names
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
-    w.writerow(["generation", "n_evals", "n_new", "best_feasible_mass_kg", "feasible_fraction", "wall_time_s", *names])
+    # best_is_feasible: 1 when the row's design is the best feasible so far, 0 when nothing is feasible
+    # yet and it is the least-violating design so far (its columns are never left blank for that)
+    w.writerow(["generation", "n_evals", "n_new", "best_feasible_mass_kg", "feasible_fraction", "wall_time_s",
+                "best_is_feasible", *names])
     for s in result.history:
-        d = s.best_design or {}
+        d = s.best_design or s.least_violating_design or {}
         w.writerow([s.generation, s.n_evals, s.n_new, "" if s.best_feasible_mass_kg is None else repr(s.best_feasible_mass_kg),
-                    f"{s.feasible_fraction:.6g}", f"{s.wall_time_s:.4f}", *[repr(d[n]) if n in d else "" for n in names]])
+                    f"{s.feasible_fraction:.6g}", f"{s.wall_time_s:.4f}", int(s.best_design is not None),
+                    *[repr(d[n]) if n in d else "" for n in names]])
     folder.write_text(HISTORY_NAME, fh.getvalue())
 
 

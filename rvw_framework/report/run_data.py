@@ -22,7 +22,7 @@ from rvw_framework.optimisation.run_folder import HISTORY_NAME as HISTORY
 from rvw_framework.optimisation.run_folder import STUDY_NAME as STUDY
 
 _GEN_COLUMNS = {"generation", "n_evals", "n_new", "best_feasible_mass_kg", "feasible_fraction",
-                "best_design_json", "best_objectives_json", "wall_time_s", "completed"}
+                "best_design_json", "best_objectives_json", "wall_time_s", "completed", "best_is_feasible"}
 
 
 @dataclass

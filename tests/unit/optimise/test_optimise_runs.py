@@ -128,3 +128,35 @@ def test_eq11_reference_below_a_design_mass_is_refused(registry, tmp_path):
     cfg["optimiser"]["m_teo_kg"] = 1.0
     with pytest.raises(PenaltyReferenceError, match="m_teo_kg"):
         run_study(Study.from_config(cfg, registry=registry), write_files=False)
+
+
+def test_history_csv_keeps_the_least_violating_design_while_nothing_is_feasible(registry, tmp_path):
+    """Issue 19: the design columns are the least-violating design so far (smallest sum of excesses)
+    while nothing is feasible, with best_is_feasible = 0; the report reader takes them as the design."""
+    import csv
+
+    from rvw_framework.report.run_data import read_run
+
+    # dynamic pressure is 1e4 (1 + 2 x1) Pa >= 1e4 Pa: a limit of 9e3 Pa is met by no design
+    cfg = toy.config(constraints={"dynamic_pressure": {"limit": 9.0e3}, "normal_load_factor": {"limit": 4.0}})
+    res = run_study(Study.from_config(cfg, registry=registry), out_dir=tmp_path / "r")
+    assert not res.best_feasible
+    rows = list(csv.DictReader((tmp_path / "r" / "history.csv").open(newline="")))
+    assert len(rows) == 9 and {r["best_is_feasible"] for r in rows} == {"0"}
+    assert all(r["best_feasible_mass_kg"] == "" for r in rows)
+    x1 = [float(r["x1"]) for r in rows]  # never blank; the least violating moves to x1 -> 0 and never back
+    assert all(b <= a for a, b in zip(x1, x1[1:])) and x1[-1] < 0.1
+    last = {n: float(rows[-1][n]) for n in ("x1", "x2", "x3")}
+    assert last == res.best_design  # the run's least-violating design
+    (tmp_path / "r" / "archive.sqlite").unlink()  # the reader falls back to history.csv
+    run = read_run(tmp_path / "r")
+    assert run.generations[-1].best_design == last and "best_is_feasible" not in run.design_names
+
+
+def test_history_csv_marks_feasible_rows(registry, tmp_path):
+    import csv
+
+    res = run_study(Study.from_config(toy.config(), registry=registry), out_dir=tmp_path / "r")
+    rows = list(csv.DictReader((tmp_path / "r" / "history.csv").open(newline="")))
+    assert res.best_feasible and rows[-1]["best_is_feasible"] == "1"
+    assert float(rows[-1]["best_feasible_mass_kg"]) == res.best_mass_kg
