@@ -183,11 +183,14 @@ def evaluate_cmd(
     if report is not None:
         try:
             mod = importlib.import_module("rvw_framework.report.design_report")
-            mod.write_design_report(s, ev, report)
+            written = mod.write_design_report(s, ev, report)
+            report = Path(written) if isinstance(written, (str, Path)) else report
         except ModuleNotFoundError:
             _fail("the report module is not available in this installation")
     if as_json:
         out = {**ev.summary(), "diagnosis": diagnosis.as_dict()}
+        if report is not None:
+            out["report"] = str(report)
         if other is not None:
             out["compare"] = {"source": str(other[0]), **other[1].summary(), "diagnosis": other[2].as_dict()}
         typer.echo(json.dumps(out, indent=2))

@@ -195,6 +195,11 @@ def test_quick_study_evaluate_report(tmp_path):
     for s in ("design-design", "design-flight", "design-surface", "design-constraints"):
         assert f'<section id="{s}">' in html
     assert out.stat().st_size < 5e6
+    assert f"report: {out}" in "".join(res.output.split("\n"))  # says where it wrote the file (issue 19)
+    res = CliRunner().invoke(app, ["evaluate", str(REPO / "studies" / "quick.yaml"), "--report", str(out), "--json"])
+    import json
+
+    assert json.loads(res.stdout[res.stdout.index("{"):])["report"] == str(out)
 
 
 @pytest.mark.slow
