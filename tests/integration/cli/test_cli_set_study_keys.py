@@ -104,3 +104,20 @@ def test_evaluate_with_set_mixes_study_keys_and_design(tmp_path, monkeypatch):
     assert a["design"]["x1"] == 0.5 and b["design"]["x1"] == 0.5
     assert a["constraints"]["dynamic_pressure"]["limit"] == 2.0e4
     assert b["constraints"]["dynamic_pressure"]["limit"] == 1.0e4 and not b["feasible"]
+
+
+def test_evaluate_report_says_where_it_wrote(tmp_path, monkeypatch):
+    """`rvw evaluate --report FILE` names the file it wrote, in the text and in the JSON output."""
+    import rvw_framework.plugin.registry as registry
+    from rvw_framework.optimisation.execution import registry_with
+
+    monkeypatch.setattr(registry, "_REGISTRY", registry_with([str(TOY)]))
+    study = tmp_path / "toy.yaml"
+    study.write_text(yaml.safe_dump(_toy_config()))
+    out = tmp_path / "design.html"
+    r = CliRunner().invoke(app, ["evaluate", str(study), "--report", str(out)])
+    assert r.exit_code == 0, r.output
+    assert out.stat().st_size > 1000 and f"report: {out}" in r.output.replace("\n", "")
+    out.unlink()
+    r = CliRunner().invoke(app, ["evaluate", str(study), "--report", str(out), "--json"])
+    assert json.loads(r.stdout[r.stdout.index("{"):])["report"] == str(out) and out.exists()
