@@ -123,6 +123,8 @@ def register(app: typer.Typer) -> None:
                                                   "(its best designs): put first in the starting population"),
         set_: Optional[list[str]] = typer.Option(None, "--set", help="section.key=value: override a study key "
                                                  "(optimiser.generations=10; the value is YAML), repeatable"),
+        live: bool = typer.Option(False, "--live", help="write RUN/live.html after every generation: open it in a "
+                                  "browser to follow the run (it reloads itself every 5 s)"),
     ) -> None:
         """Optimise a study; every evaluation goes to RUN/archive.sqlite, plus best.json, history.csv, study.yaml."""
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -164,10 +166,18 @@ def register(app: typer.Typer) -> None:
                 raise typer.Exit(2)
             signalled: list[int] = []
             previous = _terminate_as_interrupt(signalled)
+            if live:
+                from rvw_framework.optimisation.run_folder import LIVE_NAME
+
+                live_path = (out if out is not None else s.output_dir) / LIVE_NAME
+                err_console.print(f"live view: {live_path.resolve().as_uri()} (open it in a browser; it reloads "
+                                  "every 5 s)", highlight=False, soft_wrap=True)
             try:
+                from rvw_framework.optimisation.run_folder import REPORT_NAME
+
                 res = run_study(s, out_dir=out, resume=resume, workers=workers, dask=dask_arg,
                                 extra_plugins=tuple(plugin or ()), progress=on_gen, on_evaluation=on_eval,
-                                salvage=salvage)
+                                salvage=salvage, live=live, live_report=None if no_report else REPORT_NAME)
             except KeyboardInterrupt:
                 word = "terminated" if signalled else "interrupted"
                 err_console.print(f"[yellow]{word}[/yellow]: every finished evaluation is archived; continue with "

@@ -163,7 +163,7 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
               dask: str | bool | None = None, extra_plugins: Sequence[str] = (),
               progress: Callable[[GenerationStats], None] | None = None,
               on_evaluation: Callable[[int], None] | None = None, write_files: bool = True,
-              salvage: bool = False) -> RunResult:
+              salvage: bool = False, live: bool = False, live_report: str | None = None) -> RunResult:
     """Optimise ``study`` with its optimiser and seed; every evaluation archived in ``out_dir``.
 
     out_dir: run folder (default ``study.output_dir``); None with ``write_files=False`` runs without
@@ -174,6 +174,8 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
     workers register before rebuilding the study. progress: called after every generation;
     on_evaluation: called with the count of new evaluations as each completes. salvage (with
     resume): a damaged archive is rebuilt from its rows that verify instead of stopping the run.
+    live: rewrite ``RUN/live.html`` after every generation (:mod:`rvw_framework.report.live`); its
+    last version links ``live_report`` (a file name in the run folder) when given.
 
     The run holds an exclusive lock on ``out_dir`` and writes only files it lists in the folder's
     manifest (:mod:`rvw_framework.optimisation.run_folder`).
@@ -216,6 +218,23 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
     backend = None
     history: list[GenerationStats] = []
     gen = 0
+    evaluator: ArchivedEvaluator | None = None
+    started = now_iso()
+
+    def write_live(status: str) -> None:
+        """The live page of the run so far (best feasible record, else the least violating)."""
+        if not live or folder is None:
+            return
+        from rvw_framework.optimisation.run_folder import LIVE_NAME
+        from rvw_framework.report.live import live_page
+
+        record = None if evaluator is None else (evaluator.best or evaluator.least_violating)
+        try:
+            folder.write_text(LIVE_NAME, live_page(study.name, history, record, status, study.design_space,
+                                                   report_name=live_report, started=started))
+        except OSError:  # a page that cannot be written must not stop the run
+            pass
+
     try:
         backend = make_backend(study, workers, dask, extra_plugins)
         evaluator = ArchivedEvaluator(study, archive, backend, cache, on_evaluation)
@@ -240,6 +259,7 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
                 archive.add_generation(gen, stats.n_evals, stats.n_new, stats.best_feasible_mass_kg,
                                        stats.feasible_fraction, stats.best_design, stats.best_objectives,
                                        stats.wall_time_s)
+            write_live("running")
             if progress is not None:
                 progress(stats)
             gen += 1
@@ -251,7 +271,9 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
         if archive is not None and folder is not None:
             _write_outputs(folder, result, study, opt_name)
             archive.set_meta(status="finished", finished=now_iso())
+        write_live("finished")
     except BaseException as exc:
+        write_live("failed" if isinstance(exc, RvwError) else "interrupted")
         if archive is not None:
             try:
                 archive.set_meta(status="failed" if isinstance(exc, RvwError) else "interrupted")

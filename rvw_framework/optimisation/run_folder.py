@@ -29,9 +29,11 @@ HISTORY_NAME = "history.csv"
 STUDY_NAME = "study.yaml"
 REPORT_NAME = "report.html"
 MANIFEST_NAME = "manifest.json"
+LIVE_NAME = "live.html"  # rvw run --live: the page that follows the run
 LOCK_NAME = ".rvw.lock"
 #: The files a run writes in its folder (besides the report, see ``REPORT_FILES``).
-RUN_FILES = (ARCHIVE_NAME, f"{ARCHIVE_NAME}-wal", f"{ARCHIVE_NAME}-shm", BEST_NAME, HISTORY_NAME, STUDY_NAME, LOCK_NAME)
+RUN_FILES = (ARCHIVE_NAME, f"{ARCHIVE_NAME}-wal", f"{ARCHIVE_NAME}-shm", BEST_NAME, HISTORY_NAME, STUDY_NAME, LOCK_NAME,
+             LIVE_NAME)
 REPORT_FILES = (REPORT_NAME,)
 BENCHMARK_FILES = ("benchmark.json", "benchmark.csv", "convergence.png", REPORT_NAME)
 
