@@ -165,13 +165,18 @@ def evaluate_cmd(
 
     A value outside its variable's bounds is an error (exit 2) unless --allow-out-of-bounds."""
     from rvw_framework.errors import InvalidDesign
+    from rvw_framework.evaluation.compiled import watch_compilation
     from rvw_framework.evaluation.diagnosis import diagnose
 
     study_set, design_set = study_overrides(set_, allow_design=True)
     s = _load(study, study_set)
     d = design_from_options(s, design, design_set)
     try:
-        ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
+        with watch_compilation(_announce_compiling) as watch:
+            ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
+        if watch.compiled:  # again, so the stage times are the evaluation's and not numba's
+            _report_compiled(watch)
+            ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
         other = None
         if compare is not None:
             other_design = _design_or_run_best(s, compare)
@@ -205,6 +210,30 @@ def evaluate_cmd(
         if report is not None:
             console.print(f"report: {report}", highlight=False)
     raise typer.Exit(0 if ev.ok else 3)
+
+
+def _announce_compiling() -> None:
+    from rvw_framework.evaluation.compiled import COMPILING_MESSAGE
+
+    err_console.print(f"[yellow]note:[/yellow] {COMPILING_MESSAGE}", highlight=False)
+
+
+def _report_compiled(watch) -> None:
+    """One line: how long compiling took (it is left out of every time printed afterwards)."""
+    err_console.print(f"compiled kernels built in {watch.seconds:.1f} s ({watch.functions} entry points); they are "
+                      "cached, and the times below leave compiling out", highlight=False)
+
+
+def warm_up_kernels(study) -> None:
+    """Compile (or load) the study's kernels before anything is timed, announcing a compilation."""
+    from rvw_framework.evaluation.compiled import warm_up
+
+    try:
+        watch = warm_up(study, _announce_compiling)
+    except Exception:  # a design that cannot be evaluated is the run's business, reported there
+        return
+    if watch.compiled:
+        _report_compiled(watch)
 
 
 def _design_or_run_best(study, path: Path) -> dict[str, float]:

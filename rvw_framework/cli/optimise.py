@@ -142,6 +142,9 @@ def register(app: typer.Typer) -> None:
         if warm_start is not None:
             s = _with_warm_start(s, warm_start, tuple(plugin or ()))
         dask_arg = True if dask == "local" else dask
+        from rvw_framework.cli.main import warm_up_kernels
+
+        warm_up_kernels(s)  # a first run compiles here (said so on stderr), outside the run's eval/s and times
         with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                       TextColumn("{task.fields[info]}"), TimeElapsedColumn(), console=err_console,
                       disable=as_json) as bar:
