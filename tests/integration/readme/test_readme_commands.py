@@ -67,6 +67,8 @@ def test_synopsis_options_match_typer(name):
 
 def _inline_commands() -> list[str]:
     found = re.findall(r"`(rvw [^`]+)`", README)
+    for block in re.findall(r"```bash\n(.*?)```", README, re.S):  # the install-and-run block at the top
+        found += [c.strip() for line in block.splitlines() for c in line.split("&&") if c.strip().startswith("rvw ")]
     return sorted({" ".join(c.split()) for c in found})
 
 
@@ -83,6 +85,7 @@ def _placeholder(cmd: str) -> bool:
 def test_inline_examples_found():
     cmds = _inline_commands()
     assert len(cmds) >= 12 and any(c.startswith("rvw sweep") for c in cmds) and any("--live" in c for c in cmds)
+    assert "rvw run studies/quick.yaml" in cmds  # the first command of the README
 
 
 @pytest.mark.parametrize("cmd", _inline_commands())
