@@ -10,6 +10,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
+
+
 
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _flux(F, a, b, taw, S, t):  # pragma: no cover - compiled

@@ -25,6 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, vectorize
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
 from rvw_framework import Component, Configurable, hookimpl, require
 from rvw_framework.model import FlowState, HeatingSite
 

@@ -25,6 +25,9 @@ from functools import lru_cache
 import numpy as np
 from numba import njit
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
 from rvw_framework.physics.gas import STEFAN_BOLTZMANN
 
 

@@ -12,6 +12,9 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
 from .events import EV_SKIP, EV_TOUCHDOWN, fly_sequence, mach_threshold, shared_sources_digest
 from .integrators import register_model
 from .parachutes import ChuteSet, chute_set_cds

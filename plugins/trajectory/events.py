@@ -26,6 +26,9 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
 from . import integrators as ig
 from .parachutes import full_open_time
 

@@ -44,6 +44,11 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
+
+
 # Dormand & Prince (1980), "A family of embedded Runge-Kutta formulae", J. Comput. Appl. Math. 6(1):
 # the RK5(4)7M tableau (FSAL: the last stage is f at the new point)
 C2, C3, C4, C5 = 1 / 5, 3 / 10, 4 / 5, 8 / 9

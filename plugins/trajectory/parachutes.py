@@ -7,6 +7,9 @@ from typing import Any, NamedTuple
 import numpy as np
 from numba import njit
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
 from rvw_framework.physics.parachutes import SOYUZ_PARACHUTE_AREAS_M2
 
 #: Soyuz descent-module sequence (physics.md section 4). The paper fixes CD = 0.8 and the deploy

@@ -68,6 +68,9 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
 from rvw_framework.evaluation.symmetry import equal_sets, heating_sets
 from rvw_framework.plugin.component import Configurable, is_number, is_positive, require
 from rvw_framework.plugin.contracts import HeatingCapabilities, capabilities

@@ -22,6 +22,9 @@ from typing import Callable
 import numpy as np
 from numba import njit
 
+from rvw_framework.jit import prepare as _prepare_numba
+
+_prepare_numba()  # before any kernel compiles: rvw_framework/jit.py says why
 from rvw_framework.physics.gas import STEFAN_BOLTZMANN
 
 __all__ = ["radiative_equilibrium", "linear_radiative_equilibrium", "combine_roots"]

@@ -31,3 +31,27 @@ def test_nothing_recorded_outside_the_block():
         pass
     f(1.0, 1.0)
     assert not w.compiled
+
+
+def test_shape_error_stays_a_value_error_without_the_string_machinery():
+    """rvw_framework.jit.prepare swaps numba's f-string shape message for its generic one (the
+    compile-time saving); a mismatched slice assignment still raises ValueError."""
+    import pytest
+    from numba.core.registry import cpu_target
+    from numba.np import arrayobj
+
+    from rvw_framework.jit import prepare
+
+    prepare()
+    funcs = {t._overload_func for t in cpu_target.typing_context.resolve_value_type(
+        arrayobj.raise_with_shape_context).templates}
+    assert funcs == {arrayobj.ol_raise_with_shape_context_generic}
+
+    @njit
+    def assign(a, b):
+        a[0:2] = b
+        return a
+
+    assert assign(np.zeros(3), np.ones(2)).tolist() == [1.0, 1.0, 0.0]
+    with pytest.raises(ValueError, match="cannot assign slice from input of different size"):
+        assign(np.zeros(3), np.ones(3))
