@@ -65,8 +65,9 @@ def _print_study_error(exc: StudyError) -> None:
 def study_overrides(items: list[str] | None, allow_design: bool) -> tuple[list[str], list[str]]:
     """(study-key items, design items) of the --set values (bad items are reported when the study loads)."""
     from rvw_framework.evaluation.overrides import split_overrides
+    from rvw_framework.evaluation.study import StudySpec
 
-    return split_overrides(items, allow_design)
+    return split_overrides(items, allow_design, list(StudySpec.model_fields))
 
 
 def parse_assignments(items: list[str] | None) -> dict[str, float]:

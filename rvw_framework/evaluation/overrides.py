@@ -3,24 +3,19 @@
 A path is dotted from the study's root (``optimiser.generations``, ``heating.time_step_s``,
 ``constraints.dynamic_pressure.limit``); the value is parsed as YAML (``10`` is an integer,
 ``5.0`` a float, ``max`` a string, ``{use: li900}`` a mapping). A path whose first part is not a
-study section is a design variable (``l1=2.5``), where the command takes a design. The study is
+study section (the caller passes them: this module does not import the study's schema) is a design variable (``l1=2.5``), where the command takes a design. The study is
 then validated as a whole, so a misspelt key further down is reported with its close matches.
 """
 from __future__ import annotations
 
 import copy
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable, Mapping, Sequence
 
 from rvw_framework.errors import StudyError
 from rvw_framework.evaluation.safe_yaml import InputRefused, parse_yaml, short_repr
 from rvw_framework.suggest import did_you_mean
 
 
-def study_sections() -> list[str]:
-    """The top-level keys of a study file."""
-    from rvw_framework.evaluation.study import StudySpec
-
-    return list(StudySpec.model_fields)
 
 
 def split_assignment(item: str) -> tuple[str, str]:
@@ -35,10 +30,10 @@ def split_assignment(item: str) -> tuple[str, str]:
     return key, value
 
 
-def is_study_key(key: str) -> bool:
+def is_study_key(key: str, sections: Sequence[str]) -> bool:
     """Whether ``key`` (a --set name) addresses the study file rather than a design variable: dotted,
-    or a top-level section name (``seed``)."""
-    return "." in key or key in study_sections()
+    or a top-level section name (``seed``) of ``sections`` (the study's top-level keys)."""
+    return "." in key or key in sections
 
 
 def parse_value(key: str, text: str) -> Any:
@@ -51,13 +46,13 @@ def parse_value(key: str, text: str) -> Any:
         raise ValueError(f"--set {key}: value {short_repr(text)} is not valid YAML: {exc}") from None
 
 
-def apply_overrides(config: Mapping[str, Any], items: Iterable[str], source: str = "--set") -> dict[str, Any]:
-    """A copy of ``config`` with every ``path=value`` of ``items`` set (missing mappings created).
-    Raises StudyError listing every bad item: a first part that is not a study section, a path
-    through a value that is not a mapping (each with the close keys)."""
+def apply_overrides(config: Mapping[str, Any], items: Iterable[str], sections: Sequence[str],
+                    source: str = "--set") -> dict[str, Any]:
+    """A copy of ``config`` with every ``path=value`` of ``items`` set (missing mappings created);
+    ``sections``: the study's top-level keys. Raises StudyError listing every bad item: a first part
+    that is not a study section, a path through a value that is not a mapping (each with the close keys)."""
     out = copy.deepcopy(dict(config))
     problems: list[tuple[str, str]] = []
-    sections = study_sections()
     for item in items:
         try:
             key, text = split_assignment(item)
@@ -92,12 +87,13 @@ def apply_overrides(config: Mapping[str, Any], items: Iterable[str], source: str
     return out
 
 
-def split_overrides(items: Iterable[str] | None, allow_design: bool) -> tuple[list[str], list[str]]:
+def split_overrides(items: Iterable[str] | None, allow_design: bool, sections: Sequence[str]
+                    ) -> tuple[list[str], list[str]]:
     """(study-key items, design items) of the --set values. Without ``allow_design`` (a command that
     takes no design) every item is a study key, so a design name is refused by :func:`apply_overrides`
     together with the other bad items."""
     study_items, design_items = [], []
     for item in items or []:
         key = item.split("=", 1)[0].strip()
-        (study_items if is_study_key(key) or not allow_design else design_items).append(item)
+        (study_items if is_study_key(key, sections) or not allow_design else design_items).append(item)
     return study_items, design_items

@@ -280,7 +280,7 @@ def load_study(path: str | Path, registry: Registry | None = None, overrides: li
     if overrides:
         from rvw_framework.evaluation.overrides import apply_overrides
 
-        config = apply_overrides(config, overrides, source=f"{path} --set")
+        config = apply_overrides(config, overrides, list(StudySpec.model_fields), source=f"{path} --set")
         set_keys = [item.split("=", 1)[0].strip() for item in overrides]
         try:
             return compose(config, str(path), registry)

@@ -10,9 +10,11 @@ from typer.testing import CliRunner
 from rvw_framework.cli.main import app
 from rvw_framework.errors import StudyError
 from rvw_framework.evaluation.overrides import apply_overrides, split_overrides
+from rvw_framework.evaluation.study import StudySpec
 
 TOY = Path(__file__).resolve().parents[2] / "fixtures" / "optimise_toy.py"
 STUDIES = Path(__file__).resolve().parents[3] / "studies"
+SECTIONS = list(StudySpec.model_fields)
 
 
 def _toy_config():
@@ -31,7 +33,7 @@ def _text(r) -> str:
 def test_apply_overrides_parses_yaml_and_creates_mappings():
     cfg = {"optimiser": {"use": "paper-ga", "generations": 20}, "seed": 1}
     out = apply_overrides(cfg, ["optimiser.generations=10", "heating.time_step_s=5.5", "seed=7",
-                                "tps.material={use: li900}"])
+                                "tps.material={use: li900}"], SECTIONS)
     assert out["optimiser"] == {"use": "paper-ga", "generations": 10}
     assert out["heating"] == {"time_step_s": 5.5} and out["seed"] == 7
     assert out["tps"]["material"] == {"use": "li900"}
@@ -40,7 +42,7 @@ def test_apply_overrides_parses_yaml_and_creates_mappings():
 
 def test_apply_overrides_reports_every_bad_path():
     with pytest.raises(StudyError) as info:
-        apply_overrides({"seed": 1}, ["optimser.generations=3", "seed.x=1", "novalue"])
+        apply_overrides({"seed": 1}, ["optimser.generations=3", "seed.x=1", "novalue"], SECTIONS)
     problems = dict(info.value.problems)
     assert "did you mean 'optimiser'?" in problems["--set optimser.generations"]
     assert "seed is 1, not a mapping" in problems["--set seed.x"]
@@ -48,9 +50,9 @@ def test_apply_overrides_reports_every_bad_path():
 
 
 def test_split_overrides_design_names_only_where_a_design_is_taken():
-    assert split_overrides(["l1=2", "optimiser.generations=3", "seed=2"], allow_design=True) == (
+    assert split_overrides(["l1=2", "optimiser.generations=3", "seed=2"], allow_design=True, sections=SECTIONS) == (
         ["optimiser.generations=3", "seed=2"], ["l1=2"])
-    assert split_overrides(["l1=2"], allow_design=False) == (["l1=2"], [])
+    assert split_overrides(["l1=2"], allow_design=False, sections=SECTIONS) == (["l1=2"], [])
 
 
 def test_validate_with_set_reports_the_overridden_values():

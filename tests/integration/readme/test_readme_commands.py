@@ -93,7 +93,7 @@ def test_inline_example_parses_and_its_inputs_validate(cmd, tmp_path, monkeypatc
     """Parsed by the real command (options, arguments, types); the study it names validates with
     the example's --set values, its design file loads; a run folder it names is only needed at run time."""
     from rvw_framework.evaluation.overrides import split_overrides
-    from rvw_framework.evaluation.study import load_study
+    from rvw_framework.evaluation.study import StudySpec, load_study
 
     args = shlex.split(cmd)[1:]
     if _placeholder(cmd):
@@ -108,7 +108,8 @@ def test_inline_example_parses_and_its_inputs_validate(cmd, tmp_path, monkeypatc
     ctx = sub.make_context(args[0], list(args[1:]), resilient_parsing=False)  # raises on a bad option
     study = ctx.params.get("study")
     if study is not None:
-        study_set, _ = split_overrides(ctx.params.get("set_"), allow_design=args[0] in ("evaluate", "export-shape"))
+        study_set, _ = split_overrides(ctx.params.get("set_"), allow_design=args[0] in ("evaluate", "export-shape"),
+                                        sections=list(StudySpec.model_fields))
         s = load_study(study, overrides=study_set)
         assert s.design_space.names
         if ctx.params.get("design"):
