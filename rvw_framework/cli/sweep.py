@@ -24,14 +24,16 @@ def register(app: typer.Typer) -> None:
         workers: Optional[int] = typer.Option(None, "--workers", help="1 in-process, N a process pool, 0 all cores"),
         resume: bool = typer.Option(False, "--resume", help="continue a killed sweep"),
         no_report: bool = typer.Option(False, "--no-report", help="do not write RUN/sweep.html"),
+        set_: Optional[list[str]] = typer.Option(None, "--set", help="section.key=value: override a study key "
+                                                 "(heating.time_step_s=5; the value is YAML), repeatable"),
     ) -> None:
         """Evaluate a grid (or Latin hypercube) of designs; write RUN/sweep.csv, RUN/archive.sqlite and
         RUN/sweep.html (mass and every constraint against the swept variables)."""
-        from rvw_framework.cli.main import _load
+        from rvw_framework.cli.main import _load, study_overrides, warm_up_kernels
         from rvw_framework.errors import RvwError, StudyError
         from rvw_framework.optimisation.sweep import n_points, parse_vary, run_sweep, sweep_limits, write_sweep_report
 
-        s = _load(study)
+        s = _load(study, study_overrides(set_, allow_design=False)[0])
         try:
             varies = [parse_vary(v, s.design_space) for v in vary]
             if lhs is not None and lhs < 1:
@@ -39,6 +41,7 @@ def register(app: typer.Typer) -> None:
             base = s.load_design(design) if design is not None else None
             n = n_points(varies, lhs)
             console.print(f"sweep: {n} designs over {', '.join(v.name for v in varies)}", highlight=False)
+            warm_up_kernels(s)  # a first sweep compiles here, said so, and outside the sweep's time
             res, table = run_sweep(s, varies, lhs=lhs, base=base, out_dir=out, workers=workers, resume=resume)
         except StudyError as exc:
             from rvw_framework.cli.main import _print_study_error

@@ -62,3 +62,16 @@ def test_sweep_command_writes_table_archive_and_report(tmp_path, study):
     assert row.tps_outer_temperature_peak == c.peak and row.tps_outer_temperature_value == c.value
     assert bool(row.feasible) == ev.feasible
     assert "tps_outer_temperature (peak)" in (out / "sweep.html").read_text()
+
+
+def test_sweep_set_overrides_a_study_key(tmp_path):
+    """`rvw sweep --set constraints.dynamic_pressure.limit=...`: the limit used is the one set."""
+    out = tmp_path / "sw"
+    r = CliRunner().invoke(app, ["sweep", str(QUICK), "--vary", "rn=0.1,0.3", "--out", str(out), "--workers", "1",
+                                 "--no-report", "--set", "constraints.dynamic_pressure.limit=1000.0"])
+    assert r.exit_code == 0, r.output
+    table = pd.read_csv(out / "sweep.csv")
+    assert len(table) == 2 and not table["feasible"].any()  # a 1 kPa limit no design meets
+    # margin = (limit - value) / limit: the limit behind each row's margin is the one set
+    limit = table["dynamic_pressure_value"] / (1.0 - table["dynamic_pressure_margin"])
+    np.testing.assert_allclose(limit, 1000.0, rtol=1e-9)
