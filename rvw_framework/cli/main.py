@@ -41,11 +41,16 @@ def _fail(msg: str, code: int = 1) -> None:
     raise typer.Exit(code)
 
 
-def _load(study_path: Path):
+#: --set help shared by the commands that take it.
+SET_HELP = ("section.key=value: override a study key (optimiser.generations=10, heating.time_step_s=5; the value "
+            "is YAML), repeatable")
+
+
+def _load(study_path: Path, overrides: list[str] | tuple[str, ...] = ()):
     from rvw_framework.evaluation.study import load_study
 
     try:
-        return load_study(study_path)
+        return load_study(study_path, overrides=tuple(overrides))
     except StudyError as exc:
         _print_study_error(exc)
         raise typer.Exit(2)
@@ -55,6 +60,14 @@ def _print_study_error(exc: StudyError) -> None:
     err_console.print(f"[red]{exc.source}: {len(exc.problems)} problem(s)[/red]", highlight=False)
     for path, msg in exc.problems:
         err_console.print(f"  [bold]{path}[/bold]: {msg}", highlight=False)
+
+
+def study_overrides(items: list[str] | None, allow_design: bool) -> tuple[list[str], list[str]]:
+    """(study-key items, design items) of the --set values (bad items are reported when the study loads)."""
+    from rvw_framework.evaluation.overrides import split_overrides
+    from rvw_framework.evaluation.study import StudySpec
+
+    return split_overrides(items, allow_design, list(StudySpec.model_fields))
 
 
 def parse_assignments(items: list[str] | None) -> dict[str, float]:
@@ -84,7 +97,11 @@ def design_from_options(study, design_file: Path | None, assignments: list[str] 
     design.update(parse_assignments(assignments))
     unknown = [k for k in design if k not in study.design_space.names]
     if unknown:
-        _fail(f"unknown design variable(s) {', '.join(unknown)}; available: {', '.join(study.design_space.names)}", 2)
+        from rvw_framework.suggest import did_you_mean
+
+        names = study.design_space.names
+        _fail("unknown design variable(s) " + ", ".join(f"{k!r}{did_you_mean(k, names)}" for k in unknown)
+              + f"; available: {', '.join(names)}", 2)
     return design
 
 
@@ -118,9 +135,10 @@ def plugins_cmd(
 
 
 @app.command("validate")
-def validate_cmd(study: Path = typer.Argument(..., help="study YAML file")) -> None:
+def validate_cmd(study: Path = typer.Argument(..., help="study YAML file"),
+                 set_: Optional[list[str]] = typer.Option(None, "--set", help=SET_HELP)) -> None:
     """Validate a study file; print every problem (with its YAML path) and exit non-zero if any."""
-    s = _load(study)
+    s = _load(study, study_overrides(set_, allow_design=False)[0])
     free = len(s.design_space.free)
     console.print(
         f"[green]ok[/green]: {study} — study {s.name!r}, {len(s.design_space.variables)} design variables "
@@ -133,7 +151,8 @@ def validate_cmd(study: Path = typer.Argument(..., help="study YAML file")) -> N
 def evaluate_cmd(
     study: Path = typer.Argument(..., help="study YAML file"),
     design: Optional[Path] = typer.Option(None, "--design", help="design file (JSON or YAML: name -> value)"),
-    set_: Optional[list[str]] = typer.Option(None, "--set", help="name=value, repeatable (overrides --design)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="name=value: a design variable (overrides --design), "
+                                             "or section.key=value: a study key (the value is YAML); repeatable"),
     as_json: bool = typer.Option(False, "--json", help="machine-readable output"),
     report: Optional[Path] = typer.Option(None, "--report", help="also write an HTML report of this design"),
     compare: Optional[Path] = typer.Option(None, "--compare", help="a second design (design file, or a run folder: "
@@ -147,12 +166,18 @@ def evaluate_cmd(
 
     A value outside its variable's bounds is an error (exit 2) unless --allow-out-of-bounds."""
     from rvw_framework.errors import InvalidDesign
+    from rvw_framework.evaluation.compiled import watch_compilation
     from rvw_framework.evaluation.diagnosis import diagnose
 
-    s = _load(study)
-    d = design_from_options(s, design, set_)
+    study_set, design_set = study_overrides(set_, allow_design=True)
+    s = _load(study, study_set)
+    d = design_from_options(s, design, design_set)
     try:
-        ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
+        with watch_compilation(_announce_compiling) as watch:
+            ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
+        if watch.compiled:  # again, so the stage times are the evaluation's and not numba's
+            _report_compiled(watch)
+            ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
         other = None
         if compare is not None:
             other_design = _design_or_run_best(s, compare)
@@ -164,11 +189,14 @@ def evaluate_cmd(
     if report is not None:
         try:
             mod = importlib.import_module("rvw_framework.report.design_report")
-            mod.write_design_report(s, ev, report)
+            written = mod.write_design_report(s, ev, report)
+            report = Path(written) if isinstance(written, (str, Path)) else report
         except ModuleNotFoundError:
             _fail("the report module is not available in this installation")
     if as_json:
         out = {**ev.summary(), "diagnosis": diagnosis.as_dict()}
+        if report is not None:
+            out["report"] = str(report)
         if other is not None:
             out["compare"] = {"source": str(other[0]), **other[1].summary(), "diagnosis": other[2].as_dict()}
         typer.echo(json.dumps(out, indent=2))
@@ -183,6 +211,30 @@ def evaluate_cmd(
         if report is not None:
             console.print(f"report: {report}", highlight=False)
     raise typer.Exit(0 if ev.ok else 3)
+
+
+def _announce_compiling() -> None:
+    from rvw_framework.evaluation.compiled import COMPILING_MESSAGE
+
+    err_console.print(f"[yellow]note:[/yellow] {COMPILING_MESSAGE}", highlight=False)
+
+
+def _report_compiled(watch) -> None:
+    """One line: how long compiling took (it is left out of every time printed afterwards)."""
+    err_console.print(f"compiled kernels built in {watch.seconds:.1f} s ({watch.functions} entry points); they are "
+                      "cached, and the times below leave compiling out", highlight=False)
+
+
+def warm_up_kernels(study) -> None:
+    """Compile (or load) the study's kernels before anything is timed, announcing a compilation."""
+    from rvw_framework.evaluation.compiled import warm_up
+
+    try:
+        watch = warm_up(study, _announce_compiling)
+    except Exception:  # a design that cannot be evaluated is the run's business, reported there
+        return
+    if watch.compiled:
+        _report_compiled(watch)
 
 
 def _design_or_run_best(study, path: Path) -> dict[str, float]:

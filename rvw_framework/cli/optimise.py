@@ -13,19 +13,20 @@ console = Console()
 err_console = Console(stderr=True)
 
 
-def _load(path: Path, plugins: tuple[str, ...] = ()):
-    """Load a study; ``plugins`` (module names or .py files) are registered first, here and in workers."""
+def _load(path: Path, plugins: tuple[str, ...] = (), overrides: tuple[str, ...] = ()):
+    """Load a study; ``plugins`` (module names or .py files) are registered first, here and in workers;
+    ``overrides``: --set section.key=value items."""
     if not plugins:
         from rvw_framework.cli.main import _load as load
 
-        return load(path)
+        return load(path, overrides)
     from rvw_framework.cli.main import _print_study_error
     from rvw_framework.errors import StudyError
     from rvw_framework.optimisation.execution import registry_with
     from rvw_framework.evaluation.study import load_study
 
     try:
-        return load_study(path, registry=registry_with(plugins))
+        return load_study(path, registry=registry_with(plugins), overrides=overrides)
     except StudyError as exc:
         _print_study_error(exc)
         raise typer.Exit(2)
@@ -120,6 +121,10 @@ def register(app: typer.Typer) -> None:
         no_report: bool = typer.Option(False, "--no-report", help="do not write RUN/report.html at the end"),
         warm_start: Optional[Path] = typer.Option(None, "--warm-start", help="design file, or an earlier run folder "
                                                   "(its best designs): put first in the starting population"),
+        set_: Optional[list[str]] = typer.Option(None, "--set", help="section.key=value: override a study key "
+                                                 "(optimiser.generations=10; the value is YAML), repeatable"),
+        live: bool = typer.Option(False, "--live", help="write RUN/live.html after every generation: open it in a "
+                                  "browser to follow the run (it reloads itself every 5 s)"),
     ) -> None:
         """Optimise a study; every evaluation goes to RUN/archive.sqlite, plus best.json, history.csv, study.yaml."""
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -131,10 +136,15 @@ def register(app: typer.Typer) -> None:
             from rvw_framework.optimisation.execution import start_worker_server
 
             start_worker_server()  # its imports overlap with loading the study
-        s = _load(study, tuple(plugin or ()))
+        from rvw_framework.cli.main import study_overrides
+
+        s = _load(study, tuple(plugin or ()), tuple(study_overrides(set_, allow_design=False)[0]))
         if warm_start is not None:
             s = _with_warm_start(s, warm_start, tuple(plugin or ()))
         dask_arg = True if dask == "local" else dask
+        from rvw_framework.cli.main import warm_up_kernels
+
+        warm_up_kernels(s)  # a first run compiles here (said so on stderr), outside the run's eval/s and times
         with Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
                       TextColumn("{task.fields[info]}"), TimeElapsedColumn(), console=err_console,
                       disable=as_json) as bar:
@@ -159,10 +169,18 @@ def register(app: typer.Typer) -> None:
                 raise typer.Exit(2)
             signalled: list[int] = []
             previous = _terminate_as_interrupt(signalled)
+            if live:
+                from rvw_framework.optimisation.run_folder import LIVE_NAME
+
+                live_path = (out if out is not None else s.output_dir) / LIVE_NAME
+                err_console.print(f"live view: {live_path.resolve().as_uri()} (open it in a browser; it reloads "
+                                  "every 5 s)", highlight=False, soft_wrap=True)
             try:
+                from rvw_framework.optimisation.run_folder import REPORT_NAME
+
                 res = run_study(s, out_dir=out, resume=resume, workers=workers, dask=dask_arg,
                                 extra_plugins=tuple(plugin or ()), progress=on_gen, on_evaluation=on_eval,
-                                salvage=salvage)
+                                salvage=salvage, live=live, live_report=None if no_report else REPORT_NAME)
             except KeyboardInterrupt:
                 word = "terminated" if signalled else "interrupted"
                 err_console.print(f"[yellow]{word}[/yellow]: every finished evaluation is archived; continue with "

@@ -45,6 +45,8 @@ class GenerationStats:
     wall_time_s: float
     evals_per_s: float
     progress: float  # 0..1 of the termination
+    #: the least-violating design so far (smallest sum of constraint excesses), while nothing is feasible
+    least_violating_design: dict[str, float] | None = None
 
 
 @dataclass
@@ -161,7 +163,7 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
               dask: str | bool | None = None, extra_plugins: Sequence[str] = (),
               progress: Callable[[GenerationStats], None] | None = None,
               on_evaluation: Callable[[int], None] | None = None, write_files: bool = True,
-              salvage: bool = False) -> RunResult:
+              salvage: bool = False, live: bool = False, live_report: str | None = None) -> RunResult:
     """Optimise ``study`` with its optimiser and seed; every evaluation archived in ``out_dir``.
 
     out_dir: run folder (default ``study.output_dir``); None with ``write_files=False`` runs without
@@ -172,6 +174,8 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
     workers register before rebuilding the study. progress: called after every generation;
     on_evaluation: called with the count of new evaluations as each completes. salvage (with
     resume): a damaged archive is rebuilt from its rows that verify instead of stopping the run.
+    live: rewrite ``RUN/live.html`` after every generation (:mod:`rvw_framework.report.live`); its
+    last version links ``live_report`` (a file name in the run folder) when given.
 
     The run holds an exclusive lock on ``out_dir`` and writes only files it lists in the folder's
     manifest (:mod:`rvw_framework.optimisation.run_folder`).
@@ -215,6 +219,23 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
     backend = None
     history: list[GenerationStats] = []
     gen = 0
+    evaluator: ArchivedEvaluator | None = None
+    started = now_iso()
+
+    def write_live(status: str) -> None:
+        """The live page of the run so far (best feasible record, else the least violating)."""
+        if not live or folder is None:
+            return
+        from rvw_framework.optimisation.run_folder import LIVE_NAME
+        from rvw_framework.report.live import live_page
+
+        record = None if evaluator is None else (evaluator.best or evaluator.least_violating)
+        try:
+            folder.write_text(LIVE_NAME, live_page(study.name, history, record, status, study.design_space,
+                                                   report_name=live_report, started=started))
+        except OSError:  # a page that cannot be written must not stop the run
+            pass
+
     try:
         backend = make_backend(study, workers, dask, extra_plugins)
         evaluator = ArchivedEvaluator(study, archive, backend, cache, on_evaluation)
@@ -239,6 +260,7 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
                 archive.add_generation(gen, stats.n_evals, stats.n_new, stats.best_feasible_mass_kg,
                                        stats.feasible_fraction, stats.best_design, stats.best_objectives,
                                        stats.wall_time_s)
+            write_live("running")
             if progress is not None:
                 progress(stats)
             gen += 1
@@ -250,7 +272,9 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
         if archive is not None and folder is not None:
             _write_outputs(folder, result, study, opt_name)
             archive.set_meta(status="finished", finished=now_iso())
+        write_live("finished")
     except BaseException as exc:
+        write_live("failed" if isinstance(exc, RvwError) else "interrupted")
         if archive is not None:
             try:
                 archive.set_meta(status="failed" if isinstance(exc, RvwError) else "interrupted")
@@ -346,6 +370,8 @@ def _stats(gen: int, ev: ArchivedEvaluator, batch: list[dict[str, Any]], t_start
         best_design=None if best is None else dict(best["design"]),
         best_objectives=None if best is None else dict(best["objectives"]),
         wall_time_s=wall, evals_per_s=ev.n_new / wall if wall > 0 else 0.0, progress=min(max(perc, 0.0), 1.0),
+        least_violating_design=None if best is not None or ev.least_violating is None
+        else dict(ev.least_violating["design"]),
     )
 
 
@@ -380,11 +406,15 @@ def _write_outputs(folder: RunFolder, result: RunResult, study: "Study", opt_nam
     names = study.design_space.names
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
-    w.writerow(["generation", "n_evals", "n_new", "best_feasible_mass_kg", "feasible_fraction", "wall_time_s", *names])
+    # best_is_feasible: 1 when the row's design is the best feasible so far, 0 when nothing is feasible
+    # yet and it is the least-violating design so far (its columns are never left blank for that)
+    w.writerow(["generation", "n_evals", "n_new", "best_feasible_mass_kg", "feasible_fraction", "wall_time_s",
+                "best_is_feasible", *names])
     for s in result.history:
-        d = s.best_design or {}
+        d = s.best_design or s.least_violating_design or {}
         w.writerow([s.generation, s.n_evals, s.n_new, "" if s.best_feasible_mass_kg is None else repr(s.best_feasible_mass_kg),
-                    f"{s.feasible_fraction:.6g}", f"{s.wall_time_s:.4f}", *[repr(d[n]) if n in d else "" for n in names]])
+                    f"{s.feasible_fraction:.6g}", f"{s.wall_time_s:.4f}", int(s.best_design is not None),
+                    *[repr(d[n]) if n in d else "" for n in names]])
     folder.write_text(HISTORY_NAME, fh.getvalue())
 
 
