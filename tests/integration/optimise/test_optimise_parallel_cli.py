@@ -128,31 +128,25 @@ def test_benchmark_command_table(tmp_path):
 QUICK = ROOT / "studies" / "quick.yaml"
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not QUICK.exists(), reason="studies/quick.yaml does not exist yet")
-def test_quick_study_optimises_under_a_minute(tmp_path):
-    """studies/quick.yaml optimises in under a minute and improves on its starting population's best."""
+def test_quick_study_ends_feasible(tmp_path):
+    """studies/quick.yaml (the README's first command) ends with a feasible design that beats its
+    starting population, on 2 workers. Its wall time is a benchmark figure
+    (``python benchmarks/optimise.py studies/quick.yaml --budget 4100``), never asserted here."""
     st = load_study(QUICK)
-    t0 = time.perf_counter()
     res = run_study(st, out_dir=tmp_path, workers=2)
-    assert time.perf_counter() - t0 < 60.0
-    # quick.yaml ranks by Deb's rules (feasible first, then mass; infeasible by violation). On this
-    # coarse budget no design need be feasible, so improvement is judged in that order: the run's
-    # best (least worst normalised constraint while infeasible) beats the starting population's best.
+    assert res.best_feasible
+    assert all(c["margin"] >= 0.0 for c in res.best["constraints"].values())
     from rvw_framework.optimisation.archive import open_archive
 
     with open_archive(tmp_path) as arch:
         records = arch.records()
         gen = dict(arch.db.execute("SELECT x_key, generation FROM evaluations").fetchall())
-    keys = list(records)
-
-    def key(r):
-        worst = max(r["g"]) if r.get("status") == "ok" and r.get("g") else float("inf")
-        return (0, r["mass_kg"]) if r.get("feasible") else (1, worst)
-
-    first = min(key(records[k]) for k in keys if gen[k] == min(gen.values()))
-    assert min(key(records[k]) for k in keys) < first
-    # the compass refinement may ask again for a design it polled before (served by the archive)
-    assert res.n_evals >= len(keys) >= 24
+    start = [r for k, r in records.items() if gen[k] == min(gen.values())]
+    assert not any(r.get("feasible") for r in start) or res.best_mass_kg < min(
+        r["mass_kg"] for r in start if r.get("feasible"))
+    assert res.n_evals == 4100
 
 
 @pytest.mark.slow
