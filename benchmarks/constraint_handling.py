@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import tempfile
 import time
 from pathlib import Path
 
@@ -20,18 +21,10 @@ ROOT = Path(__file__).resolve().parents[1]
 TEMPERATURES = ("tps_outer_temperature", "tps_inner_temperature")
 
 
-def first_feasible(curve) -> int | None:
-    """Evaluations at the end of the first generation with a feasible design (None: never)."""
-    for n, m in curve:
-        if m is not None:
-            return int(n)
-    return None
-
-
 def main() -> None:
     from rvw_framework.evaluation.study import Study, load_study
     from rvw_framework.optimisation.archive import dumps
-    from rvw_framework.optimisation.driver import run_benchmark
+    from rvw_framework.benchmark.runner import run_benchmark
 
     ap = argparse.ArgumentParser()
     ap.add_argument("study", nargs="?", default=str(ROOT / "studies" / "paper.yaml"))
@@ -41,11 +34,12 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--optimiser", default=None, help="default: the study's optimiser")
     ap.add_argument("--json", default=None)
-    ap.add_argument("--out", default=None, help="folder for each run's archive and best.json (default: none)")
+    ap.add_argument("--out", default=None, help="folder for each variant's benchmark (default: a temporary one)")
     args = ap.parse_args()
     base = load_study(args.study)
     seeds = [int(s) for s in args.seeds.split(",")]
     rows = []
+    tmp = tempfile.TemporaryDirectory()
     for variant in args.handlings.split(","):
         handling, _, aggregate = variant.partition(":")
         cfg = json.loads(json.dumps(base.config))
@@ -57,21 +51,25 @@ def main() -> None:
         study = Study.from_config(cfg, source=args.study)
         t0 = time.perf_counter()
 
-        def on_run(r, variant=variant):
-            row = {"variant": variant, "seed": r["seed"], "feasible": r["feasible"], "best_mass_kg": r["best_mass_kg"],
-                   "evals_to_feasible": first_feasible(r["curve"]), "n_evals": r["n_evals"],
-                   "wall_time_s": round(r["wall_time_s"], 1), "worst_g": r["worst_g"]}
+        def on_cell(cell, info, variant=variant):
+            from rvw_framework.benchmark.measures import read_cell
+
+            m = read_cell(info["run_dir"])
+            row = {"variant": variant, "seed": m.seed, "feasible": m.best_feasible_objective is not None,
+                   "best_mass_kg": m.best_feasible_objective, "evals_to_feasible": m.evals_to_first_feasible,
+                   "n_evals": m.n_evals, "wall_time_s": round(float(info.get("wall_time_s") or 0.0), 1),
+                   "least_violation": m.least_violation}
             rows.append(row)
-            m = "-" if row["best_mass_kg"] is None else f"{row['best_mass_kg']:.1f}"
-            print(f"{variant:28s} seed {row['seed']}: feasible {row['feasible']!s:5s} best {m:>8s} kg  "
-                  f"first feasible @ {row['evals_to_feasible']}  worst g {row['worst_g']:.4f}  "
+            mass = "-" if row["best_mass_kg"] is None else f"{row['best_mass_kg']:.1f}"
+            print(f"{variant:28s} seed {row['seed']}: feasible {row['feasible']!s:5s} best {mass:>8s} kg  "
+                  f"first feasible @ {row['evals_to_feasible']}  least violation {row['least_violation']:.4f}  "
                   f"{row['n_evals']} evals  {row['wall_time_s']} s", flush=True)
             if args.json:  # as each run ends, so a long benchmark loses nothing when stopped
                 Path(args.json).write_text(dumps(rows) + "\n")
 
-        out = None if args.out is None else Path(args.out) / variant.replace(":", "-")
+        out = Path(args.out) / variant.replace(":", "-") if args.out else Path(tmp.name) / variant.replace(":", "-")
         run_benchmark(study, [cfg["optimiser"]["use"]], seeds, args.budget, out_dir=out, handlings=[handling],
-                      workers=args.workers, on_run=on_run)
+                      workers=args.workers, on_cell=on_cell, report=False)
         print(f"  ({variant}: {time.perf_counter() - t0:.0f} s for {len(seeds)} seeds)", flush=True)
 
 

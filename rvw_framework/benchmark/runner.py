@@ -49,13 +49,35 @@ class Cell:
         return cell_folder_name(self.optimiser, self.handling, self.seed)
 
 
+def benchmark_configs(study: "Study", optimisers: Sequence[str], seeds: int | Sequence[int], budget: int,
+                      handlings: Sequence[str] = ("penalty",)) -> list[dict[str, Any]]:
+    """One study configuration (plain data) per (optimiser, constraint handling, seed), each with ``budget`` evaluations."""
+    seed_list = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
+    base = json.loads(json.dumps(study.config))
+    base_opt = base.get("optimiser") or {}
+    out = []
+    for name in optimisers:
+        for handling in handlings:
+            for seed in seed_list:
+                cfg = json.loads(json.dumps(base))
+                opt = {"use": name, "constraint_handling": handling, "max_evaluations": int(budget)}
+                if "m_teo_kg" in base_opt:
+                    opt["m_teo_kg"] = base_opt["m_teo_kg"]
+                if base_opt.get("use") == name:  # keep the study's own options for its optimiser
+                    opt = {**{k: v for k, v in base_opt.items() if k not in ("generations",)}, **opt}
+                cfg["optimiser"] = opt
+                cfg["seed"] = int(seed)
+                cfg["parallel"] = {"backend": "serial"}
+                out.append(cfg)
+    return out
+
+
 def plan_cells(study: "Study", optimisers: Sequence[str], seeds: int | Sequence[int], budget: int,
                handlings: Sequence[str] = ("penalty",), extra_plugins: Sequence[str] = ()) -> list[Cell]:
     """The cells of a benchmark, each configuration checked (unknown optimiser names and bad
     options fail here, before anything runs, naming the optimiser)."""
     from rvw_framework.errors import StudyError
     from rvw_framework.evaluation.study import Study
-    from rvw_framework.optimisation.driver import benchmark_configs
     from rvw_framework.optimisation.execution import registry_with
 
     if not optimisers:

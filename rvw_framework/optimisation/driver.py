@@ -1,4 +1,4 @@
-"""Running a study's optimisation (``run_study``) and the optimiser benchmark (``run_benchmark``).
+"""Running a study's optimisation (``run_study``); the optimiser benchmark is :mod:`rvw_framework.benchmark`.
 
 The driver steps the pymoo algorithm generation by generation (``setup`` with the study seed, then
 ``next()`` until the termination); the vectorised :class:`~rvw_framework.optimisation.problem.StudyProblem` hands
@@ -12,7 +12,6 @@ import csv
 import io
 import json
 import math
-import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +22,7 @@ import numpy as np
 from rvw_framework.optimisation.archive import (
     ARCHIVE_NAME, Archive, ArchiveDamaged, as_archived, dumps, now_iso, salvage_archive, x_key,
 )
-from rvw_framework.optimisation.run_folder import BEST_NAME, HISTORY_NAME, RUN_FILES, STUDY_NAME, RunFolder, folder_kind
+from rvw_framework.optimisation.run_folder import BEST_NAME, HISTORY_NAME, RUN_FILES, STUDY_NAME, RunFolder
 from rvw_framework.errors import RvwError
 from rvw_framework.optimisation.execution import align_g, study_config_json
 
@@ -416,179 +415,3 @@ def _write_outputs(folder: RunFolder, result: RunResult, study: "Study", opt_nam
                     f"{s.feasible_fraction:.6g}", f"{s.wall_time_s:.4f}", int(s.best_design is not None),
                     *[repr(d[n]) if n in d else "" for n in names]])
     folder.write_text(HISTORY_NAME, fh.getvalue())
-
-
-# --------------------------------------------------------------------------------------------
-# Benchmark: optimisers x seeds at an equal evaluation budget
-# --------------------------------------------------------------------------------------------
-def _benchmark_one(config: dict[str, Any], extra_plugins: Sequence[str], out_dir: str | None) -> dict[str, Any]:
-    """One benchmark run (module level so a process pool can run it). Returns plain data."""
-    from rvw_framework.optimisation.execution import registry_with
-    from rvw_framework.evaluation.study import Study
-
-    study = Study.from_config(config, source="<benchmark>", registry=registry_with(tuple(extra_plugins)))
-    t0 = time.perf_counter()
-    res = run_study(study, out_dir=out_dir, workers=1, write_files=out_dir is not None)
-    curve = [(s.n_evals, s.best_feasible_mass_kg) for s in res.history]
-    return {"optimiser": config["optimiser"]["use"], "handling": config["optimiser"].get("constraint_handling", "penalty"),
-            "seed": config["seed"], "best_mass_kg": res.best_mass_kg if res.best_feasible else None,
-            "worst_g": worst_normalised_constraint(res.best),
-            "feasible": res.best_feasible, "n_evals": res.n_evals, "wall_time_s": time.perf_counter() - t0, "curve": curve}
-
-
-def worst_normalised_constraint(record: Mapping[str, Any] | None) -> float | None:
-    """max_j g_j (feasible when <= 1) of a run's best record: how close a run that found nothing
-    feasible came to feasibility, comparable across constraint handlings."""
-    margins = [c.get("margin") for c in ((record or {}).get("constraints") or {}).values()]
-    margins = [float(m) for m in margins if m is not None and np.isfinite(m)]
-    return 1.0 - min(margins) if margins else None
-
-
-def benchmark_configs(study: "Study", optimisers: Sequence[str], seeds: int | Sequence[int], budget: int,
-                      handlings: Sequence[str] = ("penalty",)) -> list[dict[str, Any]]:
-    """One study configuration per (optimiser, constraint handling, seed), each with ``budget`` evaluations."""
-    seed_list = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
-    base = json.loads(json.dumps(study.config))
-    base_opt = base.get("optimiser") or {}
-    out = []
-    for name in optimisers:
-        for handling in handlings:
-            for seed in seed_list:
-                cfg = json.loads(json.dumps(base))
-                opt = {"use": name, "constraint_handling": handling, "max_evaluations": int(budget)}
-                if "m_teo_kg" in base_opt:
-                    opt["m_teo_kg"] = base_opt["m_teo_kg"]
-                if base_opt.get("use") == name:  # keep the study's own options for its optimiser
-                    opt = {**{k: v for k, v in base_opt.items() if k not in ("generations",)}, **opt}
-                cfg["optimiser"] = opt
-                cfg["seed"] = int(seed)
-                cfg["parallel"] = {"backend": "serial"}
-                out.append(cfg)
-    return out
-
-
-def evals_to_within(curve: Sequence[tuple[int, float | None]], target: float, rel: float = 0.01) -> int | None:
-    """Evaluations after which the best feasible mass is within ``rel`` of ``target`` (None: never)."""
-    for n, m in curve:
-        if m is not None and m <= target * (1.0 + rel):
-            return int(n)
-    return None
-
-
-def summarise_benchmark(runs: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """Per (optimiser, handling): median and spread of the best feasible mass, success rate,
-    median evaluations to reach within 1 % of the best mass found by any run, median wall time."""
-    feasible = [r["best_mass_kg"] for r in runs if r["best_mass_kg"] is not None]
-    overall = min(feasible) if feasible else None
-    rows = []
-    groups: dict[tuple[str, str], list[Mapping[str, Any]]] = {}
-    for r in runs:
-        groups.setdefault((r["optimiser"], r["handling"]), []).append(r)
-    for (name, handling), rs in groups.items():
-        m = np.array([r["best_mass_kg"] for r in rs if r["best_mass_kg"] is not None], dtype=float)
-        reach = [evals_to_within(r["curve"], overall) for r in rs] if overall is not None else []
-        reach_ok = [v for v in reach if v is not None]
-        rows.append({
-            "optimiser": name, "handling": handling, "runs": len(rs),
-            "median_mass_kg": float(np.median(m)) if m.size else None,
-            "min_mass_kg": float(m.min()) if m.size else None, "max_mass_kg": float(m.max()) if m.size else None,
-            "iqr_mass_kg": float(np.subtract(*np.percentile(m, [75, 25]))) if m.size else None,
-            "success_rate": float(np.mean([r["best_mass_kg"] is not None for r in rs])),
-            "reached_1pct": f"{len(reach_ok)}/{len(rs)}",
-            "median_evals_to_1pct": float(np.median(reach_ok)) if reach_ok else None,
-            "median_wall_time_s": float(np.median([r["wall_time_s"] for r in rs])),
-            "median_worst_g": (float(np.median(w)) if (w := [r["worst_g"] for r in rs if r.get("worst_g") is not None])
-                               else None),
-        })
-    return rows
-
-
-def run_benchmark(study: "Study", optimisers: Sequence[str], seeds: int | Sequence[int], budget: int,
-                  out_dir: str | Path | None = None, handlings: Sequence[str] = ("penalty",), workers: int | None = None,
-                  extra_plugins: Sequence[str] = (), on_run: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
-    """Run every optimiser x handling x seed with an equal budget; runs go in parallel over processes
-    (each run evaluates serially). Writes ``benchmark.json``, ``benchmark.csv`` and
-    ``convergence.png`` to ``out_dir`` when given. Returns {"runs": [...], "table": [...]}."""
-    from rvw_framework.optimisation.execution import registry_with
-    from rvw_framework.evaluation.study import Study
-
-    configs = benchmark_configs(study, optimisers, seeds, budget, handlings)
-    for cfg in configs:  # unknown optimiser names / bad options fail before anything runs
-        Study.from_config(cfg, source="<benchmark>", registry=registry_with(tuple(extra_plugins)))
-    n_workers = int(workers or os.cpu_count() or 1)
-    runs: list[dict[str, Any]] = []
-    run_dirs = [None] * len(configs)
-    bench_folder: RunFolder | None = None
-    if out_dir is not None:
-        out = Path(out_dir)
-        bench_folder = RunFolder(out, "benchmark")
-        names = [f"runs/{c['optimiser']['use']}-{c['optimiser']['constraint_handling']}-seed{c['seed']}" for c in configs]
-        bench_folder.check_writable(["benchmark.json", "benchmark.csv", "convergence.png"], "this benchmark")
-        foreign = [n for n in names if (out / n).exists() and not (bench_folder.owns(n + "/") and folder_kind(out / n) == "run")]
-        if foreign:
-            raise RvwError(f"{out} holds {', '.join(foreign)}, not runs of an rvw benchmark there; a benchmark "
-                           "replaces its runs: choose another --out or move these folders away")
-        out.mkdir(parents=True, exist_ok=True)
-        bench_folder.record([n + "/" for n in names])
-        run_dirs = [str(out / n) for n in names]
-        import shutil
-
-        for d in run_dirs:  # runs of an earlier benchmark in this folder (checked above)
-            shutil.rmtree(d, ignore_errors=True)
-    if n_workers <= 1 or len(configs) == 1:
-        for cfg, d in zip(configs, run_dirs):
-            runs.append(_benchmark_one(cfg, extra_plugins, d))
-            if on_run:
-                on_run(runs[-1])
-    else:
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        with ProcessPoolExecutor(max_workers=min(n_workers, len(configs)), mp_context=mp.get_context("spawn")) as pool:
-            futs = {pool.submit(_benchmark_one, cfg, tuple(extra_plugins), d): k for k, (cfg, d) in enumerate(zip(configs, run_dirs))}
-            done: dict[int, dict[str, Any]] = {}
-            for f in as_completed(futs):
-                done[futs[f]] = f.result()
-                if on_run:
-                    on_run(done[futs[f]])
-            runs = [done[k] for k in range(len(configs))]
-    table = summarise_benchmark(runs)
-    result = {"study": study.name, "budget": budget, "runs": runs, "table": table}
-    if out_dir is not None and bench_folder is not None:
-        out = Path(out_dir)
-        bench_folder.write_text("benchmark.json", dumps(result) + "\n")
-        fh = io.StringIO(newline="")
-        w = csv.DictWriter(fh, fieldnames=list(table[0]) if table else ["optimiser"])
-        w.writeheader()
-        w.writerows(table)
-        bench_folder.write_text("benchmark.csv", fh.getvalue())
-        bench_folder.record(["convergence.png"])
-        plot_convergence(runs, out / "convergence.png")
-    return result
-
-
-def plot_convergence(runs: Sequence[Mapping[str, Any]], path: str | Path) -> None:
-    """Best feasible mass versus evaluations, one line per run, one colour per optimiser/handling."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    colours: dict[str, Any] = {}
-    for r in runs:
-        label = f"{r['optimiser']} ({r['handling']})"
-        pts = [(n, m) for n, m in r["curve"] if m is not None]
-        if not pts:
-            continue
-        colour = colours.setdefault(label, f"C{len(colours) % 10}")
-        n, m = zip(*pts)
-        ax.step(n, m, where="post", color=colour, alpha=0.7, label=label if label not in ax.get_legend_handles_labels()[1] else None)
-    ax.set_xlabel("evaluations")
-    ax.set_ylabel("best feasible mass (kg)")
-    ax.grid(True, alpha=0.3)
-    if colours:
-        ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
