@@ -127,9 +127,54 @@ def non_finite_fields(obj: Any, prefix: str = "", seen: set[int] | None = None) 
     return []
 
 
-def evaluate(study: "Study", design: Mapping[str, float] | None = None) -> Evaluation:
+def _downstream(study: "Study", full: Mapping[str, float], front: tuple, perturbation: Any, stage: Any,
+                out: dict[str, Any]) -> None:
+    """trajectory -> heating -> thermal from the front stages' results ``(vehicle, thickness_m,
+    layout, mass, aero)``, with the perturbation's atmosphere, entry state, heating and conductivity
+    hooks (the mass and aero hooks are already in ``front``). Each result goes into ``out``
+    (``flight``, ``heating``, ``thermal``) as it completes, so a failure keeps the ones before it."""
+    vehicle, thickness, layout, mass, aero = front
+    p = perturbation
+    trajectory = study.trajectory if p is None else p.trajectory(study.trajectory)
+    atmosphere = study.atmosphere if p is None else p.atmosphere(study.atmosphere)
+    flown = full if p is None else p.flight_design(full)
+    flight = out["flight"] = stage("trajectory", trajectory.fly, vehicle, mass, aero, atmosphere, flown, check=False)
+    if flight.status != "ok":
+        reason = flight.status.removeprefix("failed:").strip()
+        raise StageFailure("trajectory", reason)
+    bad = non_finite_fields(flight)
+    if bad:
+        raise StageFailure("trajectory", f"non-finite values in {', '.join(bad[:4])}")
+    if study.heating is not None:
+        emissivity = study.material.emissivity if not layout.zoned else _emissivity(layout)
+        heating = study.heating if p is None else p.heating(study.heating)
+        surface = out["heating"] = stage("heating", heating.compute, vehicle, aero, flight, emissivity)
+        out["thermal"] = stage("thermal", solve_thermal, study, surface, thickness,
+                               layout if p is None else p.thermal_layout(layout))
+
+
+def _plain_stage(name: str, fn: Any, *args: Any, check: bool = True) -> Any:
+    """A stage of a dispersed re-run (reliability quantities): failures as StageFailure, no timing."""
+    try:
+        out = fn(*args)
+    except StageFailure:
+        raise
+    except Exception as exc:
+        raise StageFailure(name, f"{type(exc).__name__}: {exc}") from None
+    if check:
+        bad = non_finite_fields(out)
+        if bad:
+            raise StageFailure(name, f"non-finite values in {', '.join(bad[:4])}")
+    return out
+
+
+def evaluate(study: "Study", design: Mapping[str, float] | None = None, perturbation: Any = None) -> Evaluation:
     """Evaluate one design of ``study``. Unknown design names raise KeyError (a user error);
-    everything that goes wrong with a known design is recorded in the returned Evaluation."""
+    everything that goes wrong with a known design is recorded in the returned Evaluation.
+
+    perturbation: one dispersed sample (:class:`~rvw_framework.uncertainty.perturbation.Perturbation`),
+    applied as wrappers of the mass and aero results and of the atmosphere, trajectory entry state,
+    heating correlations and TPS conductivity; None (nominal) runs exactly the unperturbed path."""
     full = study.design_space.complete(design)
     times: dict[str, float] = {}
     results: dict[str, Any] = {}
@@ -180,25 +225,31 @@ def evaluate(study: "Study", design: Mapping[str, float] | None = None) -> Evalu
         mass = results["mass"] = stage("mass", study.mass_model.estimate, vehicle, tps_mass, full)
         if layout is not None and layout.zoned and "tps" in mass.items:
             mass = results["mass"] = _zone_items(mass, layout)
+        if perturbation is not None:
+            mass = results["mass"] = perturbation.mass(mass)
         if not mass.total_kg > 0:
             raise StageFailure("mass", f"total mass {mass.total_kg} kg is not positive")
         schedule = study.trajectory.alpha_schedule(full)
         aero = results["aero"] = stage("aero", study.aero.table, vehicle, schedule)
-        flight = results["flight"] = stage("trajectory", study.trajectory.fly, vehicle, mass, aero, study.atmosphere, full, check=False)
-        if flight.status != "ok":
-            reason = flight.status.removeprefix("failed:").strip()
-            raise StageFailure("trajectory", reason)
-        bad = non_finite_fields(flight)
-        if bad:
-            raise StageFailure("trajectory", f"non-finite values in {', '.join(bad[:4])}")
-        thermal = None
-        if study.heating is not None:
-            emissivity = study.material.emissivity if not layout.zoned else _emissivity(layout)
-            surface = results["heating"] = stage("heating", study.heating.compute, vehicle, aero, flight, emissivity)
-            thermal = results["thermal"] = stage(
-                "thermal", solve_thermal, study, surface, results["thickness_m"], layout)
+        if perturbation is not None:
+            aero = results["aero"] = perturbation.aero(aero)
+        front = (vehicle, results.get("thickness_m"), layout, mass, aero)
+        _downstream(study, full, front, perturbation, stage, results)
+        thermal = results.get("thermal")
         done = StageResults(full, **{k: results.get(k) for k in ("vehicle", "thickness_m", "mass", "aero", "flight")},
                             heating=results.get("heating"), thermal=thermal, tps_layout=results.get("tps_layout"))
+        if perturbation is None and study.dispersions is not None and study.uses_dispersions:
+            from rvw_framework.uncertainty.reliability import dispersed_results
+
+            def run(p: Any) -> StageResults:
+                """The stage results of sample ``p`` (the front stages shared with the nominal run)."""
+                out: dict[str, Any] = {}
+                front_p = (vehicle, results.get("thickness_m"), layout, p.mass(mass), p.aero(aero))
+                _downstream(study, full, front_p, p, _plain_stage, out)
+                return dataclasses.replace(done, mass=front_p[3], aero=front_p[4], **out)
+
+            dispersed = stage("dispersions", dispersed_results, study, run, check=False)
+            done = dataclasses.replace(done, dispersed=dispersed)
         results["constraints"] = stage("constraints", evaluate_constraints, study.constraints, done, check=False)
         results["objectives"] = stage("objectives", objective_values, study.objectives, done, check=False)
     except StageFailure as exc:

@@ -63,6 +63,10 @@ class StageResults:
     heating: SurfaceHeating | None = None
     thermal: ThermalHistory | None = None
     tps_layout: TPSLayout | None = None
+    #: the design's results on the fixed common-random-number sample of its study's dispersions
+    #: (:class:`~rvw_framework.uncertainty.reliability.DispersedResults`), for reliability quantities;
+    #: None unless the study constrains or optimises one
+    dispersed: Any = None
 
     @classmethod
     def of(cls, evaluation: Any) -> "StageResults":

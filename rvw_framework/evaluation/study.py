@@ -106,11 +106,14 @@ class ConstraintEntry(_Strict):
     g_max: float = 1.0
     aggregate: Literal["sum", "max"] | None = Field(
         None, description="per-panel constraints (temperatures): eq. (10) element sum of excesses (default), or the peak ratio")
+    options: dict[str, Any] | None = Field(
+        None, description="options of the quantity (e.g. of a dispersed-quantile: of, quantile)")
 
 
 class ObjectiveEntry(_Strict):
     quantity: str | None = Field(None, description="the quantity (default: the objective's name)")
     sense: Literal["min", "max"] | None = Field(None, description="default: the quantity's own sense")
+    options: dict[str, Any] | None = Field(None, description="options of the quantity")
 
 
 class OptimiserSpec(BaseModel):
@@ -165,6 +168,9 @@ class StudySpec(_Strict):
     reference_design: str | ReferenceDesign | None = Field(
         None, description="a design file (relative to the study file) or {label, design}: shown beside the "
                           "optimum in the run's summary and report")
+    dispersions: dict[str, Any] | None = Field(
+        None, description="uncertain inputs and their distributions (rvw montecarlo, reliability quantities); "
+                          "see rvw_framework.uncertainty.dispersions")
 
     @field_validator("name")
     @classmethod
@@ -222,6 +228,13 @@ class Study:
     constraints: list[ConstraintSpec] = field(default_factory=list)
     objectives: dict[str, ObjectiveSpec] = field(default_factory=dict)
     reference: ReferenceDesign | None = None
+    dispersions: Any = None  # rvw_framework.uncertainty.dispersions.Dispersions
+
+    @property
+    def uses_dispersions(self) -> bool:
+        """Some constraint or objective is a reliability quantity (evaluated on the CRN sample)."""
+        return any(getattr(q.model, "needs_dispersions", False)
+                   for q in (*self.constraints, *self.objectives.values()))
 
     @property
     def name(self) -> str:
@@ -235,16 +248,19 @@ class Study:
     def output_dir(self) -> Path:
         return Path(self.spec.output.format(name=self.spec.name))
 
-    def evaluate(self, design: Mapping[str, float] | None = None, check_bounds: bool = True):
+    def evaluate(self, design: Mapping[str, float] | None = None, check_bounds: bool = True,
+                 perturbation: Any = None):
         """Evaluate one design (missing names take their defaults) -> :class:`~rvw_framework.model.Evaluation`.
 
         Every given value must be a finite number and, unless ``check_bounds`` is False, inside the
         study's bounds of its variable (the plugin's, as narrowed or widened by ``design:``); else
         :class:`~rvw_framework.errors.InvalidDesign` is raised naming the variables. A design that
-        passes and still cannot be evaluated is recorded as failed in the Evaluation."""
+        passes and still cannot be evaluated is recorded as failed in the Evaluation.
+        ``perturbation``: a :class:`~rvw_framework.uncertainty.perturbation.Perturbation` (one dispersed
+        sample), None for the nominal evaluation."""
         from rvw_framework.evaluation.pipeline import evaluate
 
-        return evaluate(self, self.design_space.check(design, check_bounds=check_bounds))
+        return evaluate(self, self.design_space.check(design, check_bounds=check_bounds), perturbation)
 
     def load_design(self, path: str | Path) -> dict[str, float]:
         """Read a design file (JSON or YAML mapping name -> value, or ``{design: {...}}``)."""
@@ -451,12 +467,19 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
     stages = {"mass", "aero", "flight"} | ({"shape", "thickness"} if spec.vehicle is not None else set()) \
         | ({"heating", "thermal"} if spec.heating is not None else set())
 
-    def quantity(name: str, path: str) -> Any:
+    def quantity(name: str, path: str, options: Mapping[str, Any] | None = None) -> Any:
         """The built quantity ``name``, or None with the problem recorded at ``path``."""
         try:
-            q = reg.create("quantity", name)
+            q = reg.create("quantity", name, **(options or {}))
         except UnknownComponent as exc:
             problems.append((path, str(exc)))
+            return None
+        except OptionError as exc:
+            base = path.removesuffix(".quantity")
+            problems.extend((f"{base}.options.{e.option}", str(e)) for e in getattr(exc, "errors", [exc]))
+            return None
+        except (TypeError, ValueError) as exc:
+            problems.append((path.removesuffix(".quantity") + ".options", f"{name}: {exc}"))
             return None
         missing = missing_stages(q, stages)
         if missing:
@@ -469,7 +492,7 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
     for name, e in spec.objective_entries().items():
         qname = e.quantity or name
         path = "objective" if isinstance(spec.objective, (str, list)) else f"objective.{name}"
-        q = quantity(qname, path)
+        q = quantity(qname, path, e.options)
         if q is None:
             continue
         if getattr(q, "per_panel", False):
@@ -513,7 +536,7 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
 
     constraints = []
     for name, c in spec.constraints.items():
-        q = quantity(c.quantity or name, f"constraints.{name}" + (".quantity" if c.quantity else ""))
+        q = quantity(c.quantity or name, f"constraints.{name}" + (".quantity" if c.quantity else ""), c.options)
         if q is None:
             continue
         per_panel = getattr(q, "per_panel", False)
@@ -558,6 +581,16 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
             problems.append(("reference_design.design", f"unknown design variable(s) {', '.join(unknown)}"))
 
     problems.extend(memory_problems(shape, heating, thermal))  # refuse an evaluation needing gigabytes
+    from rvw_framework.uncertainty.dispersions import build_dispersions, check_against_study
+
+    dispersions, found = build_dispersions(spec.dispersions)
+    problems.extend(found)
+    if dispersions is not None and trajectory is not None:
+        problems.extend(check_against_study(dispersions, space.names, trajectory, heating is not None))
+    reliability = [f"{kind}.{n}" for kind, items in (("constraints", constraints), ("objective", objectives.values()))
+                   for n, m in ((x.name, x.model) for x in items) if getattr(m, "needs_dispersions", False)]
+    if reliability and dispersions is None:
+        problems.append((reliability[0], "a reliability quantity needs a 'dispersions' section (the inputs it samples)"))
     if problems:
         raise StudyError(problems, source)
     config = spec.model_dump(mode="json", exclude_none=True)
@@ -581,5 +614,6 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
         design_space=space,
         constraints=constraints,
         objectives=objectives,
+        dispersions=dispersions,
     )
 

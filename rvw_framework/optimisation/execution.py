@@ -34,6 +34,7 @@ import numpy as np
 
 from rvw_framework.errors import RvwError
 from rvw_framework.evaluation.quantities import normalised
+from rvw_framework.uncertainty.dispersions import split_sample
 
 if TYPE_CHECKING:  # pragma: no cover
     from rvw_framework.plugin.registry import Registry
@@ -64,8 +65,11 @@ def evaluate_record(study: "Study", design: Mapping[str, float], worker: str = "
     """
     names = [c.name for c in study.constraints]
     t0 = time.perf_counter()
+    inputs: dict[str, float] = {}
     try:
-        ev = study.evaluate(design)
+        # a Monte Carlo sample carries its dispersed inputs as "dispersion:" keys (rvw montecarlo)
+        plain, perturbation, inputs = split_sample(study, design)
+        ev = study.evaluate(plain, perturbation=perturbation) if perturbation is not None else study.evaluate(design)
     except Exception as exc:  # the pipeline should never raise; never let a worker die of it
         return {
             "design": dict(design), "mass_kg": float("nan"), "objectives": {}, "constraints": {},
@@ -77,7 +81,7 @@ def evaluate_record(study: "Study", design: Mapping[str, float], worker: str = "
     ok = ev.status == "ok"
     g = normalised(ev.constraints, names) if ok else np.full(len(names), np.nan)
     feasible = bool(ok and np.all(np.isfinite(g)) and np.all(g <= 1.0))
-    return {
+    out = {
         "design": {k: float(v) for k, v in ev.design.items()},
         "mass_kg": float(ev.mass_kg),
         "objectives": {k: float(v) for k, v in ev.objectives.items()},
@@ -91,6 +95,9 @@ def evaluate_record(study: "Study", design: Mapping[str, float], worker: str = "
         "worker": worker,
         "summary": ev.summary(),
     }
+    if inputs:
+        out["inputs"] = inputs
+    return out
 
 
 def study_config_json(study: "Study") -> str:
