@@ -278,7 +278,7 @@ def _fmt(v: Any) -> str:
 
 
 # Commands that live in their own modules register themselves here (shape export, runs, reports).
-for _name in ("shape", "optimise", "report", "schema", "sweep"):
+for _name in ("shape", "optimise", "report", "schema", "sweep", "montecarlo"):
     importlib.import_module(f"rvw_framework.cli.{_name}").register(app)
 
 
