@@ -40,7 +40,7 @@ def register(app: typer.Typer) -> None:
         s = _load(study)
         try:
             if dispersions is not None:
-                s = with_dispersions(s, load_dispersions_file(dispersions))
+                s = with_dispersions(s, load_dispersions_file(dispersions), str(dispersions))
             base = s.load_design(design) if design is not None else None
             console.print(f"montecarlo: {samples} samples ({method or (s.dispersions.method if s.dispersions else 'mc')})"
                           f" of {s.name}", highlight=False)

@@ -229,7 +229,7 @@ def _check_distribution(name: str, raw: Any, path: str, problems: list[tuple[str
     for key in ("std", "sigma"):
         if key in params and not params[key] > 0:
             problems.append((f"{path}.{key}", f"{params[key]:g} is not allowed: a positive standard deviation"
-                                              + (" (of ln X)" if key == "sigma" else f" in {unit}")))
+                                              + (" (of ln X)" if key == "sigma" else "" if unit == "-" else f" in {unit}")))
     if len(problems) > n_before:
         return None
     if kind == "uniform":

@@ -64,16 +64,20 @@ class MonteCarloResult:
     meta: dict[str, Any] = field(default_factory=dict)
 
 
-def with_dispersions(study: Any, dispersions: Mapping[str, Any] | None) -> Any:
+def with_dispersions(study: Any, dispersions: Mapping[str, Any] | None, source: str | None = None) -> Any:
     """The study with its ``dispersions`` section replaced by ``dispersions`` (a ``--dispersions``
-    file's content); validated like a study file (StudyError names the field)."""
+    file's content, named ``source``); validated like a study file (StudyError names the field)."""
     if dispersions is None:
         return study
+    from rvw_framework.errors import StudyError
     from rvw_framework.evaluation.study import Study
 
     config = dict(study.config)
     config["dispersions"] = dict(dispersions)
-    return Study.from_config(config, source=study.source)
+    try:
+        return Study.from_config(config, source=study.source)
+    except StudyError as exc:
+        raise StudyError(exc.problems, f"{study.source} with --dispersions {source}" if source else exc.source) from None
 
 
 def load_dispersions_file(path: str | Path) -> dict[str, Any]:
