@@ -38,4 +38,5 @@ BUILTIN_PLUGINS: dict[str, str] = {
     "quantities.thermal": "rvw_plugins.quantities.thermal",
     "quantities.mass": "rvw_plugins.quantities.mass",
     "quantities.footprint": "rvw_plugins.quantities.footprint",
+    "quantities.reliability": "rvw_plugins.quantities.reliability",
 }

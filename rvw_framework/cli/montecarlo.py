@@ -35,7 +35,7 @@ def register(app: typer.Typer) -> None:
         from rvw_framework.cli.main import _load, _print_study_error
         from rvw_framework.errors import RvwError, StudyError
         from rvw_framework.uncertainty.montecarlo import load_dispersions_file, run_montecarlo, with_dispersions
-        from rvw_framework.uncertainty.report import analyse, constraint_limits, write_report, write_tables
+        from rvw_framework.uncertainty.report import analyse, write_report, write_tables
 
         s = _load(study)
         try:
@@ -46,7 +46,7 @@ def register(app: typer.Typer) -> None:
                           f" of {s.name}", highlight=False)
             res = run_montecarlo(s, base, samples, method=method, out_dir=out, workers=workers,
                                  dask=True if dask == "local" else dask, resume=resume, extra_plugins=plugin or ())
-            analysis = analyse(res, constraint_limits(s))
+            analysis = analyse(res, res.constraints)
             write_tables(res.out_dir, analysis, res)
         except StudyError as exc:
             _print_study_error(exc)

@@ -62,6 +62,8 @@ class MonteCarloResult:
     backend: str = "serial"
     workers: int = 1
     meta: dict[str, Any] = field(default_factory=dict)
+    #: (name, limit, unit) of the constraints each sample was checked against
+    constraints: list[tuple[str, float, str]] = field(default_factory=list)
 
 
 def with_dispersions(study: Any, dispersions: Mapping[str, Any] | None, source: str | None = None) -> Any:
@@ -78,6 +80,28 @@ def with_dispersions(study: Any, dispersions: Mapping[str, Any] | None, source: 
         return Study.from_config(config, source=study.source)
     except StudyError as exc:
         raise StudyError(exc.problems, f"{study.source} with --dispersions {source}" if source else exc.source) from None
+
+
+def constraint_limits(study: Any) -> list[tuple[str, float, str]]:
+    """(name, limit, unit) of every constraint (``limit: material``: 1, a ratio)."""
+    return [(c.name, float(c.limit) if not isinstance(c.limit, str) else 1.0, c.unit if not isinstance(c.limit, str) else "-")
+            for c in study.constraints]
+
+
+def sample_study(study: Any) -> Any:
+    """The study a dispersed sample is evaluated with: without its reliability constraints and
+    objectives (they describe a design over the CRN draws, not one draw; a reliability objective
+    becomes the mass)."""
+    from rvw_framework.evaluation.study import Study
+
+    if not study.uses_dispersions:
+        return study
+    config = dict(study.config)
+    config["constraints"] = {c.name: study.config["constraints"][c.name] for c in study.constraints
+                             if not getattr(c.model, "needs_dispersions", False)}
+    kept = {n: o for n, o in study.objectives.items() if not getattr(o.model, "needs_dispersions", False)}
+    config["objective"] = {n: {"quantity": o.quantity, "sense": o.sense} for n, o in kept.items()} or "mass"
+    return Study.from_config(config, source=study.source)
 
 
 def load_dispersions_file(path: str | Path) -> dict[str, Any]:
@@ -118,6 +142,7 @@ def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int,
     if study.dispersions is None:
         raise RvwError("the study has no 'dispersions' section: add one (see docs/uncertainty.md) or give "
                        "--dispersions FILE")
+    study = sample_study(study)
     if not (isinstance(samples, int) and samples >= 1):
         raise RvwError(f"--samples {samples!r}: the number of samples must be an integer >= 1")
     method = method or study.dispersions.method
@@ -178,7 +203,7 @@ def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int,
             folder.unlock()
     return MonteCarloResult(run_dir, full, method, list(study.dispersions.columns), X,
                             [done[i] for i in range(samples)], n_new, time.perf_counter() - t0,
-                            backend_name, n_workers, meta)
+                            backend_name, n_workers, meta, constraint_limits(study))
 
 
 def _open(run_dir: Path, study: Any, meta: Mapping[str, Any], designs: list[dict[str, float]],

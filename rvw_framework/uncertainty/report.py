@@ -11,8 +11,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from rvw_framework.uncertainty.montecarlo import (
-    MC_CONVERGENCE, MC_JSON, MC_REPORT, MC_SENSITIVITY, MC_SUMMARY, MC_TABLE, MonteCarloResult,
+from rvw_framework.uncertainty.montecarlo import (  # noqa: F401 (constraint_limits: re-exported)
+    constraint_limits, MC_CONVERGENCE, MC_JSON, MC_REPORT, MC_SENSITIVITY, MC_SUMMARY, MC_TABLE, MonteCarloResult,
 )
 from rvw_framework.uncertainty.statistics import (
     convergence_rows, sample_frame, sensitivity_rows, sobol_rows, summary_rows,
@@ -37,11 +37,6 @@ class MonteCarloAnalysis:
             raise KeyError(f"no statistic {statistic!r} of {constraint!r}")
         r = row.iloc[0]
         return float(r["estimate"]), float(r["ci_low"]), float(r["ci_high"])
-
-
-def constraint_limits(study: Any) -> list[tuple[str, float, str]]:
-    return [(c.name, float(c.limit) if not isinstance(c.limit, str) else 1.0, c.unit if not isinstance(c.limit, str) else "-")
-            for c in study.constraints]
 
 
 def analyse(result: MonteCarloResult, constraints: Sequence[tuple[str, float, str]], sobol: bool = True) -> MonteCarloAnalysis:
