@@ -127,6 +127,52 @@ def non_finite_fields(obj: Any, prefix: str = "", seen: set[int] | None = None) 
     return []
 
 
+def _front(study: "Study", full: Mapping[str, float], stage: Any, results: dict[str, Any]) -> tuple:
+    """shape -> thickness -> mass -> aero (unperturbed): (vehicle, layout, mass, aero), each result
+    also put into ``results`` as it completes."""
+    vehicle = None
+    if study.shape is not None:
+        vehicle = results["vehicle"] = stage("shape", study.shape.build, full)
+    tps_mass = 0.0
+    layout = None
+    if study.layout is not None:
+        if capabilities(study.layout, "thickness_law").lays_out_materials:
+            layout = results["tps_layout"] = stage("thickness", study.layout.layout, vehicle, full)
+            thickness = results["thickness_m"] = layout.thickness_m
+            tps_mass = layout.total_mass_kg
+        else:
+            thickness = results["thickness_m"] = stage("thickness", study.layout.thickness_m, vehicle, full)
+            tps_mass = float(np.sum(study.material.density_kg_m3 * thickness * vehicle.mesh.areas))
+            layout = results["tps_layout"] = TPSLayout.single(study.material, thickness, tps_mass)
+        if np.any(thickness <= 0):
+            raise StageFailure("thickness", "TPS thickness must be positive on every panel")
+    mass = results["mass"] = stage("mass", study.mass_model.estimate, vehicle, tps_mass, full)
+    if layout is not None and layout.zoned and "tps" in mass.items:
+        mass = results["mass"] = _zone_items(mass, layout)
+    if not mass.total_kg > 0:
+        raise StageFailure("mass", f"total mass {mass.total_kg} kg is not positive")
+    schedule = study.trajectory.alpha_schedule(full)
+    aero = results["aero"] = stage("aero", study.aero.table, vehicle, schedule)
+    return vehicle, layout, mass, aero
+
+
+_FRONT_KEYS = ("vehicle", "thickness_m", "tps_layout", "mass", "aero")
+
+
+def _cached_front(study: "Study", full: Mapping[str, float], stage: Any, results: dict[str, Any]) -> tuple:
+    """:func:`_front` of the last design evaluated under a perturbation, kept on the study (the
+    results are immutable, so sharing them is safe and bit-identical); a Monte Carlo sample then
+    pays only for trajectory, heating and thermal. Cached stages have no entry in the stage times."""
+    key = tuple((k, float(v)) for k, v in full.items())
+    hit = study.__dict__.get("_front_cache")
+    if hit is not None and hit[0] == key:
+        results.update(hit[2])
+        return hit[1]
+    out = _front(study, full, stage, results)
+    study.__dict__["_front_cache"] = (key, out, {k: results[k] for k in _FRONT_KEYS if k in results})
+    return out
+
+
 def _downstream(study: "Study", full: Mapping[str, float], front: tuple, perturbation: Any, stage: Any,
                 out: dict[str, Any]) -> None:
     """trajectory -> heating -> thermal from the front stages' results ``(vehicle, thickness_m,
@@ -206,32 +252,12 @@ def evaluate(study: "Study", design: Mapping[str, float] | None = None, perturba
     checked: set[int] = set()
     status = "ok"
     try:
-        vehicle = None
-        if study.shape is not None:
-            vehicle = results["vehicle"] = stage("shape", study.shape.build, full)
-        tps_mass = 0.0
-        layout = None
-        if study.layout is not None:
-            if capabilities(study.layout, "thickness_law").lays_out_materials:
-                layout = results["tps_layout"] = stage("thickness", study.layout.layout, vehicle, full)
-                thickness = results["thickness_m"] = layout.thickness_m
-                tps_mass = layout.total_mass_kg
-            else:
-                thickness = results["thickness_m"] = stage("thickness", study.layout.thickness_m, vehicle, full)
-                tps_mass = float(np.sum(study.material.density_kg_m3 * thickness * vehicle.mesh.areas))
-                layout = results["tps_layout"] = TPSLayout.single(study.material, thickness, tps_mass)
-            if np.any(thickness <= 0):
-                raise StageFailure("thickness", "TPS thickness must be positive on every panel")
-        mass = results["mass"] = stage("mass", study.mass_model.estimate, vehicle, tps_mass, full)
-        if layout is not None and layout.zoned and "tps" in mass.items:
-            mass = results["mass"] = _zone_items(mass, layout)
-        if perturbation is not None:
+        if perturbation is None:
+            vehicle, layout, mass, aero = _front(study, full, stage, results)
+        else:
+            # the perturbations act downstream of these stages: one design's front results serve all its samples
+            vehicle, layout, mass, aero = _cached_front(study, full, stage, results)
             mass = results["mass"] = perturbation.mass(mass)
-        if not mass.total_kg > 0:
-            raise StageFailure("mass", f"total mass {mass.total_kg} kg is not positive")
-        schedule = study.trajectory.alpha_schedule(full)
-        aero = results["aero"] = stage("aero", study.aero.table, vehicle, schedule)
-        if perturbation is not None:
             aero = results["aero"] = perturbation.aero(aero)
         front = (vehicle, results.get("thickness_m"), layout, mass, aero)
         _downstream(study, full, front, perturbation, stage, results)

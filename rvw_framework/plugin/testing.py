@@ -331,6 +331,23 @@ def reference_results() -> Any:
     return StageResults.of(ev)
 
 
+@functools.lru_cache(maxsize=1)
+def reference_dispersed_results() -> Any:
+    """:func:`reference_results` with the results on a 4-draw CRN sample of a stagnation-heating
+    dispersion (``StageResults.dispersed``), for reliability quantities (``needs_dispersions``)."""
+    import dataclasses
+
+    from rvw_framework.evaluation.quantities import StageResults
+    from rvw_framework.evaluation.study import compose
+    from rvw_framework.uncertainty.reliability import dispersed_results
+
+    config = {**REFERENCE_STUDY, "dispersions": {"crn_samples": 4, "inputs": {
+        "stagnation_heating_factor": {"distribution": "lognormal", "mu": 0.0, "sigma": 0.2}}}}
+    study = compose(dict(config))
+    dispersed = dispersed_results(study, lambda p: StageResults.of(study.evaluate({}, perturbation=p)))
+    return dataclasses.replace(reference_results(), dispersed=dispersed)
+
+
 def check_quantity(kind: str, quantity: Any, vehicle: Vehicle | None = None) -> None:
     """Declared attributes are valid; the value on a real evaluation is finite, of the declared
     shape (scalar, or one per panel), and the same twice."""
@@ -339,7 +356,7 @@ def check_quantity(kind: str, quantity: Any, vehicle: Vehicle | None = None) -> 
     assert isinstance(quantity.unit, str) and quantity.unit, "unit must be a non-empty string"
     assert set(quantity.needs) <= set(STAGES), f"needs {quantity.needs} names stages outside {STAGES}"
     assert quantity.sense in ("min", "max"), f"sense {quantity.sense!r} is not 'min' or 'max'"
-    res = reference_results()
+    res = reference_dispersed_results() if getattr(quantity, "needs_dispersions", False) else reference_results()
     a, b = quantity.value(res), quantity.value(res)
     if quantity.per_panel:
         a = np.asarray(a, dtype=float)

@@ -130,14 +130,14 @@ class DensityScaledAtmosphere:
 
 
 class ScaledCorrelation:
-    """A heating correlation's flux times a constant factor; its fast paths stay exact: the linear
-    form scales both coefficients; the correlation's own radiative-equilibrium solver does not
-    (it would solve the unscaled flux), so that path is not offered and the generic one is used."""
+    """A heating correlation's flux times a constant factor f, keeping the correlation's fast paths
+    exact: the linear form scales both coefficients; the correlation's own radiative-equilibrium
+    solver is called with emissivity eps / f, since f q(T) = eps sigma T^4 is q(T) = (eps / f) sigma T^4
+    (the floor test q(T_floor) <= eps sigma T_floor^4 / f likewise), and its flux scaled by f."""
 
     def __init__(self, inner: Any, factor: float):
         self.inner, self.factor = inner, float(factor)
-        caps = capabilities(inner, "heating")
-        self.capabilities = dataclasses.replace(caps, solves_radiative_equilibrium=False)
+        self.capabilities = capabilities(inner, "heating")
 
     @classmethod
     def of(cls, inner: Any, factor: float) -> Any:
@@ -149,6 +149,10 @@ class ScaledCorrelation:
     def linear_in_wall_temperature(self, flow: Any, site: Any) -> tuple[np.ndarray, np.ndarray]:
         q0, slope = self.inner.linear_in_wall_temperature(flow, site)
         return self.factor * q0, self.factor * slope
+
+    def radiative_equilibrium(self, flow: Any, site: Any, emissivity: float, floor_K: float) -> tuple[np.ndarray, np.ndarray]:
+        t, q = self.inner.radiative_equilibrium(flow, site, emissivity / self.factor, floor_K)
+        return t, self.factor * np.asarray(q)
 
     def __getattr__(self, name: str) -> Any:  # options and anything else a model reads
         return getattr(self.__dict__["inner"], name)

@@ -172,3 +172,21 @@ def test_wilson_and_order_statistic_intervals():
     # binomial(1000, 0.5): 2.5 % and 97.5 % points 469 and 531
     assert (lo, hi) == (469.0, 532.0)
     assert np.isnan(quantile_interval(np.arange(1.0, 51.0), 0.99)[1])  # 50 samples cannot bound a 99th percentile
+
+
+def test_scaled_correlations_keep_their_fast_paths_exact(study):
+    """Each region's scaled correlation through its fast path equals the generic solve on the scaled
+    flux (the leeward correlation solves its own equilibrium: called with eps / f)."""
+    import rvw_framework.evaluation.heating as heating_module
+    from rvw_framework.plugin.contracts import HeatingCapabilities
+
+    p = Perturbation(stagnation_heating_factor=1.2, windward_heating_factor=0.8, leeward_heating_factor=1.3)
+    fast = study.evaluate(perturbation=p).heating.per_set_wall_temperature_K
+    original = heating_module._caps
+    heating_module._caps = lambda corr: HeatingCapabilities()  # every fast path off: the generic iteration
+    try:
+        generic = study.evaluate(perturbation=p).heating.per_set_wall_temperature_K
+    finally:
+        heating_module._caps = original
+    np.testing.assert_allclose(fast, generic, rtol=1e-6)
+    assert not np.allclose(fast, study.evaluate().heating.per_set_wall_temperature_K, rtol=1e-3)
