@@ -199,15 +199,24 @@ class Archive:
     def add_evaluation(self, generation: int, batch_index: int, x: Iterable[float], record: Mapping[str, Any]) -> dict[str, Any]:
         """Archive one evaluation record (see :func:`rvw_framework.optimisation.execution.evaluate_record`) at once;
         returns it as :meth:`records` will read it back (:func:`as_archived`)."""
-        text = _archived_text(record)
-        row = (
-            int(generation), int(batch_index), x_key(x), text["design"], _finite_or_none(record.get("mass_kg")),
-            text["objectives"], text["constraints"], text["g"], int(bool(record.get("feasible"))),
-            str(record.get("status", "")), text["stage_times_s"], _finite_or_none(record.get("wall_time_s")),
-            str(record.get("worker", "")), dumps(record.get("summary", {})), now_iso(),
-        )
-        self._insert([row + (row_checksum(row),)])
-        return _archived_from_text(record, text)
+        return self.add_evaluations([(generation, batch_index, x, record)])[0]
+
+    def add_evaluations(self, items: Iterable[tuple[int, int, Iterable[float], Mapping[str, Any]]]) -> list[dict[str, Any]]:
+        """Archive several ``(generation, batch_index, x, record)`` in one transaction (one commit:
+        many times the rows/s of one commit per row); returns them as :meth:`records` reads them."""
+        rows, out = [], []
+        for generation, batch_index, x, record in items:
+            text = _archived_text(record)
+            row = (
+                int(generation), int(batch_index), x_key(x), text["design"], _finite_or_none(record.get("mass_kg")),
+                text["objectives"], text["constraints"], text["g"], int(bool(record.get("feasible"))),
+                str(record.get("status", "")), text["stage_times_s"], _finite_or_none(record.get("wall_time_s")),
+                str(record.get("worker", "")), dumps(record.get("summary", {})), now_iso(),
+            )
+            rows.append(row + (row_checksum(row),))
+            out.append(_archived_from_text(record, text))
+        self._insert(rows)
+        return out
 
     def _insert(self, rows: Iterable[tuple]) -> None:
         cols = (*_EVAL_COLUMNS, "checksum")

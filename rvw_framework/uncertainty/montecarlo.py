@@ -4,8 +4,9 @@
 Run folder (``--out``, default the study's output + ``-montecarlo``)::
 
     archive.sqlite            every sample as an evaluation row (generation 0, batch_index = sample
-                              index, x_key = the index), written the moment it completes; design_json
-                              holds the design and the sample's inputs as "dispersion:<column>" keys
+                              index, x_key = the index), committed in transactions of up to 64 rows,
+                              at most FLUSH_S = 2 s after it completes; design_json holds the design
+                              and the sample's inputs as "dispersion:<column>" keys
     study.yaml                the study as run (with its dispersions section)
     montecarlo.csv            tidy: one row per sample (inputs, each constraint's value and margin, met)
     montecarlo_summary.csv    tidy: one row per (constraint, statistic): estimate and 95 % interval
@@ -17,7 +18,7 @@ Run folder (``--out``, default the study's output + ``-montecarlo``)::
 Resume (``--resume``) after any stop, ``kill -9`` included: the samples are drawn again from the
 seed, every archived row is checked to hold exactly the inputs of its index (so a changed
 dispersion, method or, for a Latin hypercube, N is refused), and only the missing indices are
-evaluated. The statistics are computed from the archived records in index order, so a resumed run
+evaluated (those a kill caught uncommitted are evaluated again: the same numbers). The statistics are computed from the archived records in index order, so a resumed run
 gives the same numbers, bit for bit, as an uninterrupted one.
 """
 from __future__ import annotations
@@ -45,6 +46,8 @@ MC_FILES = (ARCHIVE_NAME, f"{ARCHIVE_NAME}-wal", f"{ARCHIVE_NAME}-shm", STUDY_NA
             MC_CONVERGENCE, MC_SENSITIVITY, MC_JSON, MC_REPORT)
 #: samples submitted to the backend at a time (bounds the work in flight a kill can lose)
 DEFAULT_BATCH = 1000
+#: the longest a completed sample waits before it is committed to the archive (s)
+FLUSH_S = 2.0
 
 
 @dataclass
@@ -131,12 +134,14 @@ def sample_designs(study: Any, design: Mapping[str, float], X: np.ndarray) -> li
 def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int, method: str | None = None,
                    out_dir: str | Path | None = None, workers: int | None = None, dask: str | bool | None = None,
                    resume: bool = False, batch: int = DEFAULT_BATCH, extra_plugins: Sequence[str] = (),
-                   on_evaluation: Callable[[int, int], None] | None = None, write_files: bool = True) -> MonteCarloResult:
+                   on_evaluation: Callable[[int, int], None] | None = None, write_files: bool = True,
+                   flush_every: int = 64) -> MonteCarloResult:
     """Evaluate ``design`` on ``samples`` draws of the study's dispersions; every record archived.
 
     method: mc | lhs | sobol (default the section's ``method``). workers/dask: as ``rvw run``.
-    on_evaluation(done, total) after each archived sample. ``write_files=False`` runs without a
-    folder (nothing archived; for tests and the Python API)."""
+    on_evaluation(done, total) after each completed sample. ``write_files=False`` runs without a
+    folder (nothing archived; for tests and the Python API). flush_every: records per archive
+    transaction (also committed at least every FLUSH_S seconds and at the end of each batch)."""
     from rvw_framework.optimisation.execution import align_g, make_backend
 
     if study.dispersions is None:
@@ -162,6 +167,19 @@ def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int,
         folder, archive, done = _open(run_dir, study, meta, designs, resume)
     backend = None
     n_new = 0
+    # records wait here until a transaction of several is committed (an archive commit per row caps a
+    # run at a few hundred rows/s); a kill loses at most these, which --resume evaluates again
+    pending: list[tuple[int, dict[str, Any]]] = []
+    last_flush = [time.perf_counter()]
+    flush_rows = max(1, int(flush_every))
+
+    def flush() -> None:
+        if pending and archive is not None:
+            for (i, _), rec in zip(pending, archive.add_evaluations([(0, i, [float(i)], r) for i, r in pending])):
+                done[i] = rec
+            pending.clear()
+        last_flush[0] = time.perf_counter()
+
     try:
         todo = [i for i in range(samples) if i not in done]
         if todo:
@@ -174,13 +192,18 @@ def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int,
                     i = chunk[j]
                     rec = align_g(rec, names)
                     rec = {**rec, "design": designs[i]}  # the design as sent: the sample's inputs included
-                    done[i] = (archive.add_evaluation(0, i, [float(i)], rec) if archive is not None
-                               else as_archived(rec))
+                    if archive is not None:
+                        pending.append((i, rec))
+                        if len(pending) >= flush_rows or time.perf_counter() - last_flush[0] > FLUSH_S:
+                            flush()
+                    else:
+                        done[i] = as_archived(rec)
                     n_new += 1
                     if on_evaluation is not None:
-                        on_evaluation(len(done), samples)
+                        on_evaluation(len(done) + len(pending), samples)
 
                 backend.map([designs[i] for i in chunk], on_result)
+                flush()
             backend.close()
             backend_name, n_workers = backend.name, backend.workers
         else:
@@ -190,6 +213,7 @@ def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int,
     except BaseException as exc:
         if archive is not None:
             try:
+                flush()  # what completed is kept (a kill -9 cannot, and resume re-evaluates it)
                 archive.set_meta(status="failed" if isinstance(exc, RvwError) else "interrupted")
             except Exception:
                 pass

@@ -190,3 +190,18 @@ def test_scaled_correlations_keep_their_fast_paths_exact(study):
         heating_module._caps = original
     np.testing.assert_allclose(fast, generic, rtol=1e-6)
     assert not np.allclose(fast, study.evaluate().heating.per_set_wall_temperature_K, rtol=1e-3)
+
+
+def test_sobol_indices_rank_the_dominant_input():
+    """SALib's RBD-FAST first-order indices on a known function y = 4 x0 + x1 (x uniform): S1 of x0
+    is 16/17, of x1 1/17."""
+    pytest.importorskip("SALib")
+    import pandas as pd
+
+    from rvw_framework.uncertainty.statistics import sobol_rows
+
+    rng = np.random.default_rng(3)
+    x = rng.random((4000, 2))
+    frame = pd.DataFrame({"a": x[:, 0], "b": x[:, 1], "c_value": 4 * x[:, 0] + x[:, 1], "status": "ok"})
+    rows = {r["input"]: r["sobol_s1"] for r in sobol_rows(frame, ["a", "b"], ["c"])}
+    assert rows["a"] == pytest.approx(16 / 17, abs=0.05) and rows["b"] == pytest.approx(1 / 17, abs=0.05)
