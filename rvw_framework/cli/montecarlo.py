@@ -44,8 +44,15 @@ def register(app: typer.Typer) -> None:
             base = s.load_design(design) if design is not None else None
             console.print(f"montecarlo: {samples} samples ({method or (s.dispersions.method if s.dispersions else 'mc')})"
                           f" of {s.name}", highlight=False)
+            step = max(1, samples // 10)
+
+            def progress(done: int, total: int) -> None:  # a line every tenth of the run
+                if done % step == 0 or done == total:
+                    console.print(f"  {done}/{total} samples", highlight=False)
+
             res = run_montecarlo(s, base, samples, method=method, out_dir=out, workers=workers,
-                                 dask=True if dask == "local" else dask, resume=resume, extra_plugins=plugin or ())
+                                 dask=True if dask == "local" else dask, resume=resume, extra_plugins=plugin or (),
+                                 on_evaluation=progress)
             analysis = analyse(res, res.constraints)
             write_tables(res.out_dir, analysis, res)
         except StudyError as exc:
