@@ -127,9 +127,100 @@ def non_finite_fields(obj: Any, prefix: str = "", seen: set[int] | None = None) 
     return []
 
 
-def evaluate(study: "Study", design: Mapping[str, float] | None = None) -> Evaluation:
+def _front(study: "Study", full: Mapping[str, float], stage: Any, results: dict[str, Any]) -> tuple:
+    """shape -> thickness -> mass -> aero (unperturbed): (vehicle, layout, mass, aero), each result
+    also put into ``results`` as it completes."""
+    vehicle = None
+    if study.shape is not None:
+        vehicle = results["vehicle"] = stage("shape", study.shape.build, full)
+    tps_mass = 0.0
+    layout = None
+    if study.layout is not None:
+        if capabilities(study.layout, "thickness_law").lays_out_materials:
+            layout = results["tps_layout"] = stage("thickness", study.layout.layout, vehicle, full)
+            thickness = results["thickness_m"] = layout.thickness_m
+            tps_mass = layout.total_mass_kg
+        else:
+            thickness = results["thickness_m"] = stage("thickness", study.layout.thickness_m, vehicle, full)
+            tps_mass = float(np.sum(study.material.density_kg_m3 * thickness * vehicle.mesh.areas))
+            layout = results["tps_layout"] = TPSLayout.single(study.material, thickness, tps_mass)
+        if np.any(thickness <= 0):
+            raise StageFailure("thickness", "TPS thickness must be positive on every panel")
+    mass = results["mass"] = stage("mass", study.mass_model.estimate, vehicle, tps_mass, full)
+    if layout is not None and layout.zoned and "tps" in mass.items:
+        mass = results["mass"] = _zone_items(mass, layout)
+    if not mass.total_kg > 0:
+        raise StageFailure("mass", f"total mass {mass.total_kg} kg is not positive")
+    schedule = study.trajectory.alpha_schedule(full)
+    aero = results["aero"] = stage("aero", study.aero.table, vehicle, schedule)
+    return vehicle, layout, mass, aero
+
+
+_FRONT_KEYS = ("vehicle", "thickness_m", "tps_layout", "mass", "aero")
+
+
+def _cached_front(study: "Study", full: Mapping[str, float], stage: Any, results: dict[str, Any]) -> tuple:
+    """:func:`_front` of the last design evaluated under a perturbation, kept on the study (the
+    results are immutable, so sharing them is safe and bit-identical); a Monte Carlo sample then
+    pays only for trajectory, heating and thermal. Cached stages have no entry in the stage times."""
+    key = tuple((k, float(v)) for k, v in full.items())
+    hit = study.__dict__.get("_front_cache")
+    if hit is not None and hit[0] == key:
+        results.update(hit[2])
+        return hit[1]
+    out = _front(study, full, stage, results)
+    study.__dict__["_front_cache"] = (key, out, {k: results[k] for k in _FRONT_KEYS if k in results})
+    return out
+
+
+def _downstream(study: "Study", full: Mapping[str, float], front: tuple, perturbation: Any, stage: Any,
+                out: dict[str, Any]) -> None:
+    """trajectory -> heating -> thermal from the front stages' results ``(vehicle, thickness_m,
+    layout, mass, aero)``, with the perturbation's atmosphere, entry state, heating and conductivity
+    hooks (the mass and aero hooks are already in ``front``). Each result goes into ``out``
+    (``flight``, ``heating``, ``thermal``) as it completes, so a failure keeps the ones before it."""
+    vehicle, thickness, layout, mass, aero = front
+    p = perturbation
+    trajectory = study.trajectory if p is None else p.trajectory(study.trajectory)
+    atmosphere = study.atmosphere if p is None else p.atmosphere(study.atmosphere)
+    flown = full if p is None else p.flight_design(full)
+    flight = out["flight"] = stage("trajectory", trajectory.fly, vehicle, mass, aero, atmosphere, flown, check=False)
+    if flight.status != "ok":
+        reason = flight.status.removeprefix("failed:").strip()
+        raise StageFailure("trajectory", reason)
+    bad = non_finite_fields(flight)
+    if bad:
+        raise StageFailure("trajectory", f"non-finite values in {', '.join(bad[:4])}")
+    if study.heating is not None:
+        emissivity = study.material.emissivity if not layout.zoned else _emissivity(layout)
+        heating = study.heating if p is None else p.heating(study.heating)
+        surface = out["heating"] = stage("heating", heating.compute, vehicle, aero, flight, emissivity)
+        out["thermal"] = stage("thermal", solve_thermal, study, surface, thickness,
+                               layout if p is None else p.thermal_layout(layout))
+
+
+def _plain_stage(name: str, fn: Any, *args: Any, check: bool = True) -> Any:
+    """A stage of a dispersed re-run (reliability quantities): failures as StageFailure, no timing."""
+    try:
+        out = fn(*args)
+    except StageFailure:
+        raise
+    except Exception as exc:
+        raise StageFailure(name, f"{type(exc).__name__}: {exc}") from None
+    if check:
+        bad = non_finite_fields(out)
+        if bad:
+            raise StageFailure(name, f"non-finite values in {', '.join(bad[:4])}")
+    return out
+
+
+def evaluate(study: "Study", design: Mapping[str, float] | None = None, perturbation: Any = None) -> Evaluation:
     """Evaluate one design of ``study``. Unknown design names raise KeyError (a user error);
-    everything that goes wrong with a known design is recorded in the returned Evaluation."""
+    everything that goes wrong with a known design is recorded in the returned Evaluation.
+
+    perturbation: one dispersed sample (:class:`~rvw_framework.uncertainty.perturbation.Perturbation`),
+    applied as wrappers of the mass and aero results and of the atmosphere, trajectory entry state,
+    heating correlations and TPS conductivity; None (nominal) runs exactly the unperturbed path."""
     full = study.design_space.complete(design)
     times: dict[str, float] = {}
     results: dict[str, Any] = {}
@@ -161,44 +252,30 @@ def evaluate(study: "Study", design: Mapping[str, float] | None = None) -> Evalu
     checked: set[int] = set()
     status = "ok"
     try:
-        vehicle = None
-        if study.shape is not None:
-            vehicle = results["vehicle"] = stage("shape", study.shape.build, full)
-        tps_mass = 0.0
-        layout = None
-        if study.layout is not None:
-            if capabilities(study.layout, "thickness_law").lays_out_materials:
-                layout = results["tps_layout"] = stage("thickness", study.layout.layout, vehicle, full)
-                thickness = results["thickness_m"] = layout.thickness_m
-                tps_mass = layout.total_mass_kg
-            else:
-                thickness = results["thickness_m"] = stage("thickness", study.layout.thickness_m, vehicle, full)
-                tps_mass = float(np.sum(study.material.density_kg_m3 * thickness * vehicle.mesh.areas))
-                layout = results["tps_layout"] = TPSLayout.single(study.material, thickness, tps_mass)
-            if np.any(thickness <= 0):
-                raise StageFailure("thickness", "TPS thickness must be positive on every panel")
-        mass = results["mass"] = stage("mass", study.mass_model.estimate, vehicle, tps_mass, full)
-        if layout is not None and layout.zoned and "tps" in mass.items:
-            mass = results["mass"] = _zone_items(mass, layout)
-        if not mass.total_kg > 0:
-            raise StageFailure("mass", f"total mass {mass.total_kg} kg is not positive")
-        schedule = study.trajectory.alpha_schedule(full)
-        aero = results["aero"] = stage("aero", study.aero.table, vehicle, schedule)
-        flight = results["flight"] = stage("trajectory", study.trajectory.fly, vehicle, mass, aero, study.atmosphere, full, check=False)
-        if flight.status != "ok":
-            reason = flight.status.removeprefix("failed:").strip()
-            raise StageFailure("trajectory", reason)
-        bad = non_finite_fields(flight)
-        if bad:
-            raise StageFailure("trajectory", f"non-finite values in {', '.join(bad[:4])}")
-        thermal = None
-        if study.heating is not None:
-            emissivity = study.material.emissivity if not layout.zoned else _emissivity(layout)
-            surface = results["heating"] = stage("heating", study.heating.compute, vehicle, aero, flight, emissivity)
-            thermal = results["thermal"] = stage(
-                "thermal", solve_thermal, study, surface, results["thickness_m"], layout)
+        if perturbation is None:
+            vehicle, layout, mass, aero = _front(study, full, stage, results)
+        else:
+            # the perturbations act downstream of these stages: one design's front results serve all its samples
+            vehicle, layout, mass, aero = _cached_front(study, full, stage, results)
+            mass = results["mass"] = perturbation.mass(mass)
+            aero = results["aero"] = perturbation.aero(aero)
+        front = (vehicle, results.get("thickness_m"), layout, mass, aero)
+        _downstream(study, full, front, perturbation, stage, results)
+        thermal = results.get("thermal")
         done = StageResults(full, **{k: results.get(k) for k in ("vehicle", "thickness_m", "mass", "aero", "flight")},
                             heating=results.get("heating"), thermal=thermal, tps_layout=results.get("tps_layout"))
+        if perturbation is None and study.dispersions is not None and study.uses_dispersions:
+            from rvw_framework.uncertainty.reliability import dispersed_results
+
+            def run(p: Any) -> StageResults:
+                """The stage results of sample ``p`` (the front stages shared with the nominal run)."""
+                out: dict[str, Any] = {}
+                front_p = (vehicle, results.get("thickness_m"), layout, p.mass(mass), p.aero(aero))
+                _downstream(study, full, front_p, p, _plain_stage, out)
+                return dataclasses.replace(done, mass=front_p[3], aero=front_p[4], **out)
+
+            dispersed = stage("dispersions", dispersed_results, study, run, check=False)
+            done = dataclasses.replace(done, dispersed=dispersed)
         results["constraints"] = stage("constraints", evaluate_constraints, study.constraints, done, check=False)
         results["objectives"] = stage("objectives", objective_values, study.objectives, done, check=False)
     except StageFailure as exc:
