@@ -78,7 +78,7 @@ def _placeholder(cmd: str) -> bool:
     if any(re.fullmatch(r"[A-Z_]+(\.[a-z]+)?", a) for a in parts):  # STUDY, RUN_DIR, FILE.html: a pattern
         return True
     return "..." in cmd or (len(parts) >= 2 and parts[1] in ("run", "evaluate", "report", "sweep", "benchmark",
-                                                              "export-shape", "validate")
+                                                              "export-shape", "validate", "montecarlo")
                             and (len(parts) == 2 or parts[2].startswith("-")))
 
 
