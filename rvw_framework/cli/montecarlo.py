@@ -34,7 +34,9 @@ def register(app: typer.Typer) -> None:
         RUN/montecarlo.json and RUN/montecarlo.html."""
         from rvw_framework.cli.main import _load, _print_study_error
         from rvw_framework.errors import RvwError, StudyError
-        from rvw_framework.uncertainty.montecarlo import load_dispersions_file, run_montecarlo, with_dispersions
+        from rvw_framework.uncertainty.montecarlo import (
+            check_request, load_dispersions_file, run_montecarlo, with_dispersions,
+        )
         from rvw_framework.uncertainty.report import analyse, write_report, write_tables
 
         s = _load(study)
@@ -42,8 +44,8 @@ def register(app: typer.Typer) -> None:
             if dispersions is not None:
                 s = with_dispersions(s, load_dispersions_file(dispersions), str(dispersions))
             base = s.load_design(design) if design is not None else None
-            console.print(f"montecarlo: {samples} samples ({method or (s.dispersions.method if s.dispersions else 'mc')})"
-                          f" of {s.name}", highlight=False)
+            chosen = check_request(s, samples, method)  # a bad option is reported before the run is announced
+            console.print(f"montecarlo: {samples} samples ({chosen}) of {s.name}", highlight=False)
             step = max(1, samples // 10)
 
             def progress(done: int, total: int) -> None:  # a line every tenth of the run

@@ -131,6 +131,20 @@ def sample_designs(study: Any, design: Mapping[str, float], X: np.ndarray) -> li
     return [{**design, **dict(zip(cols, (float(v) for v in row)))} for row in X]
 
 
+def check_request(study: Any, samples: Any, method: str | None) -> str:
+    """The sampling method a Monte Carlo run of ``study`` with these options uses, or an RvwError
+    naming the bad option (no dispersions section, ``samples`` < 1, an unknown ``method``)."""
+    if study.dispersions is None:
+        raise RvwError("the study has no 'dispersions' section: add one (see docs/uncertainty.md) or give "
+                       "--dispersions FILE")
+    if not (isinstance(samples, int) and samples >= 1):
+        raise RvwError(f"--samples {samples!r}: the number of samples must be an integer >= 1")
+    method = method or study.dispersions.method
+    if method not in METHODS:
+        raise RvwError(f"--method {method!r} is not allowed: one of {', '.join(METHODS)}")
+    return method
+
+
 def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int, method: str | None = None,
                    out_dir: str | Path | None = None, workers: int | None = None, dask: str | bool | None = None,
                    resume: bool = False, batch: int = DEFAULT_BATCH, extra_plugins: Sequence[str] = (),
@@ -144,15 +158,8 @@ def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int,
     transaction (also committed at least every FLUSH_S seconds and at the end of each batch)."""
     from rvw_framework.optimisation.execution import align_g, make_backend
 
-    if study.dispersions is None:
-        raise RvwError("the study has no 'dispersions' section: add one (see docs/uncertainty.md) or give "
-                       "--dispersions FILE")
+    method = check_request(study, samples, method)
     study = sample_study(study)
-    if not (isinstance(samples, int) and samples >= 1):
-        raise RvwError(f"--samples {samples!r}: the number of samples must be an integer >= 1")
-    method = method or study.dispersions.method
-    if method not in METHODS:
-        raise RvwError(f"--method {method!r} is not allowed: one of {', '.join(METHODS)}")
     t0 = time.perf_counter()
     full = study.design_space.complete(study.design_space.check(design))
     X = study.dispersions.sample(samples, study.seed, method)

@@ -171,6 +171,21 @@ def test_command_refuses_a_bad_dispersions_file(tmp_path):
     assert "--dispersions" in text and "bad.yaml" in text
 
 
+@pytest.mark.parametrize("option, value, message", [("--samples", "0", "--samples 0"),
+                                                    ("--method", "halton", "--method 'halton'")])
+def test_command_refuses_bad_options_before_announcing_the_run(tmp_path, option, value, message):
+    """A bad --samples or --method is an error naming the option and what is allowed, printed
+    before anything else (the run used to be announced first, as '0 samples' or '(halton)')."""
+    disp = tmp_path / "disp.yaml"
+    disp.write_text("inputs:\n  cl_factor: {distribution: normal, mean: 1.0, std: 0.05}\n")
+    r = CliRunner().invoke(app, ["montecarlo", str(QUICK), "--dispersions", str(disp), option, value,
+                                 "--out", str(tmp_path / "x")])
+    assert r.exit_code == 2
+    text = " ".join(r.output.split())
+    assert message in text and "samples (" not in text
+    assert not (tmp_path / "x").exists()
+
+
 def test_readme_lists_every_montecarlo_option():
     import click
     import typer.main
