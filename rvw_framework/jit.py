@@ -16,6 +16,9 @@ function at once can both take ``.1.nbc``, and the index then names the other's 
 compiles in two processes on a first run (:mod:`rvw_framework.evaluation.compiled`) and its pool
 workers may compile too, so a save here holds an exclusive ``flock`` on the cache folder and writes
 the data before the index entry that names it (POSIX; elsewhere numba's own save is kept).
+
+And: the kernels are cached in one folder per user shared by every environment with the same
+sources (:mod:`rvw_framework.kernel_cache`).
 """
 from __future__ import annotations
 
@@ -34,6 +37,9 @@ def prepare() -> None:
     if _done:
         return
     _done = True
+    from rvw_framework.kernel_cache import install
+
+    install()  # the per-user cache shared by environments (rvw_framework/kernel_cache.py)
     _lock_cache_saves()
     if os.environ.get("RVW_NUMBA_SHAPE_MESSAGES", "") not in ("", "0"):
         return

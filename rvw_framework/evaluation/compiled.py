@@ -25,7 +25,8 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Iterator
 
 #: What the commands print when compilation starts.
-COMPILING_MESSAGE = ("building the compiled kernels for this study (numba; once per environment, cached afterwards; "
+COMPILING_MESSAGE = ("building the compiled kernels for this study (numba; once for these sources, cached for every "
+                     "environment of this user; "
                      "this takes a while) ...")
 
 

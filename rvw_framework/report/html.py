@@ -14,7 +14,8 @@ from typing import Any, Sequence
 
 from matplotlib.figure import Figure
 
-from rvw_framework.report.style import data_uri, figure_bytes
+from rvw_framework.report.render_pool import render_figures
+from rvw_framework.report.style import data_uri
 
 _CSS = """
 body{font-family:-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:0;color:#1b1b1b;background:#f4f5f7}
@@ -49,7 +50,18 @@ footer{font-size:11px;color:#777;text-align:center;padding:10px}
 class Section:
     id: str
     title: str
-    parts: list[str] = field(default_factory=list)
+    parts: list[Any] = field(default_factory=list)  # HTML strings and figure slots
+
+
+class _FigureSlot:
+    """A figure's place in a section: its HTML once the figure is drawn (see :meth:`HtmlReport.render`)."""
+
+    def __init__(self, fig: Figure, name: str, caption: str):
+        self.fig, self.name, self.caption = fig, name, caption
+        self.html = ""
+
+    def __str__(self) -> str:
+        return self.html
 
 
 class HtmlReport:
@@ -69,6 +81,7 @@ class HtmlReport:
         self.sections: list[Section] = []
         self.figure_files: list[Path] = []
         self.n_images = 0
+        self._pending: list[_FigureSlot] = []
 
     # -- building ------------------------------------------------------------------------------
     def section(self, id: str, title: str, intro: str = "") -> Section:
@@ -85,25 +98,38 @@ class HtmlReport:
         return self.sections[-1]
 
     def figure(self, fig: Figure, name: str, caption: str = "") -> None:
-        """Embed ``fig`` (PNG) in the current section; also write PNG/SVG files if configured."""
+        """Embed ``fig`` (PNG) in the current section; also write PNG/SVG files if configured.
+
+        The figure is drawn when the page is rendered, all figures at once on the machine's cores
+        (:mod:`rvw_framework.report.render_pool`), so ``fig`` must not be changed after this call."""
         fig.set_dpi(self.dpi)
-        png = figure_bytes(fig, "png")
-        if self.figures_dir is not None:
-            self.figures_dir.mkdir(parents=True, exist_ok=True)
-            p = self.figures_dir / f"{name}.png"
-            p.write_bytes(png)
-            self.figure_files.append(p)
-            if self.svg:
-                s = self.figures_dir / f"{name}.svg"
-                s.write_bytes(figure_bytes(fig, "svg"))
-                self.figure_files.append(s)
-        alt = html.escape(caption or name)
-        cap = f"<figcaption>{html.escape(caption)}</figcaption>" if caption else ""
-        self.current.parts.append(
-            f'<figure id="fig-{html.escape(name)}"><img alt="{alt}" src="{data_uri(png)}">{cap}</figure>'
-        )
+        slot = _FigureSlot(fig, name, caption)
+        self.current.parts.append(slot)
+        self._pending.append(slot)
         self.n_images += 1
-        fig.clear()
+
+    def _draw_pending(self) -> None:
+        """Draw every figure not drawn yet, write its files and fill in its HTML."""
+        if not self._pending:
+            return
+        files = self.figures_dir is not None
+        formats = ("png", "svg") if files and self.svg else ("png",)
+        drawn = render_figures([s.fig for s in self._pending], formats)
+        if files:
+            self.figures_dir.mkdir(parents=True, exist_ok=True)
+        for slot, data in zip(self._pending, drawn):
+            if files:
+                for fmt in formats:
+                    p = self.figures_dir / f"{slot.name}.{fmt}"
+                    p.write_bytes(data[fmt])
+                    self.figure_files.append(p)
+            alt = html.escape(slot.caption or slot.name)
+            cap = f"<figcaption>{html.escape(slot.caption)}</figcaption>" if slot.caption else ""
+            slot.html = (f'<figure id="fig-{html.escape(slot.name)}"><img alt="{alt}" '
+                         f'src="{data_uri(data["png"])}">{cap}</figure>')
+            slot.fig.clear()
+            slot.fig = None
+        self._pending = []
 
     def table(self, headers: Sequence[str], rows: Sequence[Sequence[Any]], caption: str = "") -> None:
         """A table; cells are escaped, floats formatted to 5 significant digits."""
@@ -128,9 +154,10 @@ class HtmlReport:
 
     # -- output --------------------------------------------------------------------------------
     def render(self) -> str:
+        self._draw_pending()
         nav = "".join(f'<a href="#{html.escape(s.id)}">{html.escape(s.title)}</a>' for s in self.sections)
         body = "".join(
-            f'<section id="{html.escape(s.id)}"><h2>{html.escape(s.title)}</h2>{"".join(s.parts)}</section>'
+            f'<section id="{html.escape(s.id)}"><h2>{html.escape(s.title)}</h2>{"".join(map(str, s.parts))}</section>'
             for s in self.sections
         )
         sub = "".join(f"<p>{html.escape(x)}</p>" for x in self.subtitle)
