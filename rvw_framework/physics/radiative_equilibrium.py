@@ -21,6 +21,7 @@ from typing import Callable
 
 import numpy as np
 from numba import njit, types
+from numba.extending import overload
 
 from rvw_framework.jit import prepare as _prepare_numba
 from rvw_framework.jit import single_specialisation
@@ -218,6 +219,20 @@ def _linear_root(q0, s, es, floor):  # pragma: no cover - compiled
     return t
 
 
+def _es_at(es, i):
+    """eps sigma of element i: ``es`` itself if one number, else ``es[i]`` (compiled inline)."""
+    return es if np.ndim(es) == 0 else es[i]
+
+
+@overload(_es_at, inline="always")
+def _ol_es_at(es, i):
+    # a scalar stays in a register, so the sweeps vectorise; per-element loads of es (a zoned TPS)
+    # do not (the unzoned kernel ran 1.7 times slower when every call took the array)
+    if isinstance(es, types.Array):
+        return lambda es, i: es[i]
+    return lambda es, i: es
+
+
 @njit(cache=True, fastmath=True, error_model="numpy")
 def _newton_from_above(q0, s, es, floor, n_iter):  # pragma: no cover - compiled
     """At most ``n_iter`` Newton sweeps on g(T) = q0 + s T - es T^4 from the cold-wall upper bound. g
@@ -229,34 +244,15 @@ def _newton_from_above(q0, s, es, floor, n_iter):  # pragma: no cover - compiled
     t = np.empty(n)
     prev = np.empty(n)
     for i in range(n):
-        t[i] = max(np.sqrt(np.sqrt(max(q0[i], 0.0) / es)), floor)
+        t[i] = max(np.sqrt(np.sqrt(max(q0[i], 0.0) / _es_at(es, i))), floor)
     for k in range(n_iter):
         if k >= 3:
             prev[:] = t
         for i in range(n):
             ti = t[i]
             t2 = ti * ti
-            t[i] = ti - (q0[i] + s[i] * ti - es * t2 * t2) / (s[i] - 4.0 * es * t2 * ti)
-        if k >= 3 and np.max(np.abs(t - prev)) <= 1e-12 * max(floor, 1.0):
-            break
-    return t
-
-
-@njit(cache=True, fastmath=True, error_model="numpy")
-def _newton_from_above_each(q0, s, es, floor, n_iter):  # pragma: no cover - compiled
-    """:func:`_newton_from_above` with one es per element (the same sweeps and stop test)."""
-    n = q0.size
-    t = np.empty(n)
-    prev = np.empty(n)
-    for i in range(n):
-        t[i] = max(np.sqrt(np.sqrt(max(q0[i], 0.0) / es[i])), floor)
-    for k in range(n_iter):
-        if k >= 3:
-            prev[:] = t
-        for i in range(n):
-            ti = t[i]
-            t2 = ti * ti
-            t[i] = ti - (q0[i] + s[i] * ti - es[i] * t2 * t2) / (s[i] - 4.0 * es[i] * t2 * ti)
+            e = _es_at(es, i)
+            t[i] = ti - (q0[i] + s[i] * ti - e * t2 * t2) / (s[i] - 4.0 * e * t2 * ti)
         if k >= 3 and np.max(np.abs(t - prev)) <= 1e-12 * max(floor, 1.0):
             break
     return t
@@ -305,7 +301,8 @@ def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, cap_per_time
     for r in range(n_t):
         _row(q0_2d, r, q0)
         _row(s_2d, r, s)
-        t_fast = _newton_from_above_each(q0, s, es, floor, 8)
+        t_fast = (_newton_from_above(q0, s, es_values[0], floor, 8) if n_values == 1
+                  else _newton_from_above(q0, s, es, floor, 8))
         if has_cap:
             _row(q0c_2d, r, q0c)
             _row(sc_2d, r, sc)
@@ -315,8 +312,12 @@ def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, cap_per_time
                 for i in range(n_p):
                     tc_fast[i] = tc_values[es_index[i]]
             else:
-                tc_fast = _newton_from_above_each(q0c, sc, es, floor, 8)
-        _accept_row(t_fast, tc_fast, q0, s, q0c, sc, has_cap, es, floor, t_out[r], q_out[r], bad)
+                tc_fast = (_newton_from_above(q0c, sc, es_values[0], floor, 8) if n_values == 1
+                           else _newton_from_above(q0c, sc, es, floor, 8))
+        if n_values == 1:  # one emissivity (an unzoned TPS): the vectorised form (see _es_at)
+            _accept_row(t_fast, tc_fast, q0, s, q0c, sc, has_cap, es_values[0], floor, t_out[r], q_out[r], bad)
+        else:
+            _accept_row(t_fast, tc_fast, q0, s, q0c, sc, has_cap, es, floor, t_out[r], q_out[r], bad)
         for i in range(n_p):
             if bad[i]:  # rare: the vectorised iterate did not solve the element; exact scalar path
                 t = _checked(t_fast[i], q0[i], s[i], es[i], floor, f2)
@@ -336,19 +337,21 @@ def _linear_equilibrium_kernel(q0_2d, s_2d, q0c_2d, sc_2d, has_cap, cap_per_time
 def _accept_row(t_fast, tc_fast, q0, s, q0c, sc, has_cap, es, floor, t_row, q_row, bad):  # pragma: no cover - compiled
     """Branch-free (vectorised) acceptance of the Newton iterates of one row: the root of the flux,
     or of the cap where the cap is below the flux, or the floor where unheated. ``bad`` flags the
-    elements whose iterate fails the residual test; the caller redoes those exactly. es: per element."""
+    elements whose iterate fails the residual test; the caller redoes those exactly. es: one number
+    or one per element."""
     f4 = floor * floor * floor * floor
     for i in range(t_fast.size):
-        heated = q0[i] + s[i] * floor > es[i] * f4
+        e = _es_at(es, i)
+        heated = q0[i] + s[i] * floor > e * f4
         t = t_fast[i] if heated else floor
-        rad = es[i] * t * t * t * t
+        rad = e * t * t * t * t
         ok = (not heated) or (t >= floor and abs(q0[i] + s[i] * t - rad) <= 0.5e-11 * rad)
         q = max(q0[i] + s[i] * t, 0.0)
         if has_cap:
             capped = q0c[i] + sc[i] * t < q
-            cheated = q0c[i] + sc[i] * floor > es[i] * f4
+            cheated = q0c[i] + sc[i] * floor > e * f4
             tc = tc_fast[i] if cheated else floor
-            radc = es[i] * tc * tc * tc * tc
+            radc = e * tc * tc * tc * tc
             okc = (not cheated) or (tc >= floor and abs(q0c[i] + sc[i] * tc - radc) <= 0.5e-11 * radc)
             ok = ok and ((not capped) or okc)
             t2 = tc if (capped and tc < t) else t
