@@ -213,6 +213,10 @@ class PaperGA(Configurable):
         require(refine_first_step is None or (is_number(refine_first_step) and 0.0 < refine_first_step <= 1.0),
                 "refine_first_step", refine_first_step,
                 "null or a fraction of each variable's range in (0, 1] (1: the first poll tries every bound)")
+        # equal would do nothing, and below would become the search's step (it only halves from there)
+        require(refine_first_step is None or not (is_number(refine_first_step) and is_number(refine_step))
+                or refine_first_step > refine_step, "refine_first_step", refine_first_step,
+                f"null or a step above refine_step ({refine_step}): the first poll's wider step")
         self.refine_first_step = refine_first_step
 
     @property

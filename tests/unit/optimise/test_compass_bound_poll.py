@@ -68,3 +68,15 @@ def test_first_step_falls_back_to_the_base_step_after_a_failed_wide_poll():
     s.update(X, np.array([[10.0], [10.0]]), np.zeros((2, 1)))  # both bounds worse
     assert s.step == 0.05
     assert sorted(np.round(s.propose()[:, 0], 12)) == [0.75, 0.85]
+
+
+def test_a_first_step_not_above_the_step_is_refused():
+    """refine_first_step at or below refine_step would silently do nothing (equal) or replace the
+    base step for the whole search (below: the step only halves from there), so it is an error
+    naming both values."""
+    from rvw_plugins.optimisers.paper_ga import PaperGA
+
+    assert PaperGA(refine_evaluations=100, refine_step=0.05, refine_first_step=1.0).refine_first_step == 1.0
+    for first in (0.05, 0.02):
+        with pytest.raises(ValueError, match=r"refine_first_step.*above refine_step \(0\.05\)"):
+            PaperGA(refine_evaluations=100, refine_step=0.05, refine_first_step=first)
