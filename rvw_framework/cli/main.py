@@ -173,6 +173,7 @@ def evaluate_cmd(
     s = _load(study, study_set)
     d = design_from_options(s, design, design_set)
     try:
+        warm_up_kernels(s)  # a first evaluation compiles here, in two processes, as `rvw run` does
         with watch_compilation(_announce_compiling) as watch:
             ev = s.evaluate(d, check_bounds=not allow_out_of_bounds)
         if watch.compiled:  # again, so the stage times are the evaluation's and not numba's

@@ -40,3 +40,16 @@ def test_validate_binary_file(tmp_path):
     p.write_bytes(bytes(range(256)))
     r = runner.invoke(app, ["validate", str(p)])
     assert r.exit_code == 2 and "binary" in r.output
+
+
+def test_evaluate_warms_up_like_run(monkeypatch):
+    """rvw evaluate compiles through the same two-process warm-up as rvw run (a first evaluation in
+    a new environment compiled in one process, about 1.5 times as long), and then evaluates the
+    asked design."""
+    import rvw_framework.cli.main as cli_main
+
+    warmed = []
+    monkeypatch.setattr(cli_main, "warm_up_kernels", lambda s: warmed.append(s.name))
+    r = runner.invoke(app, ["evaluate", QUICK, "--set", "alpha_deg=41", "--json"])
+    assert r.exit_code in (0, 3), r.output
+    assert warmed == ["quick"] and '"alpha_deg": 41.0' in r.output
