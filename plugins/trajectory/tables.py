@@ -266,22 +266,14 @@ def pchip_eval(x, knots, coef):
 
 @njit(cache=True)
 def pchip_eval_d(x, knots, coef):
-    """(value, d value / dx) of the piecewise cubic of :func:`pchip_eval` (held constant below the knots)."""
-    n = knots.shape[0]
-    if n == 1 or x <= knots[0]:
+    """(value, d value / dx) of the piecewise cubic of :func:`pchip_eval`: held constant, slope 0,
+    outside the knots on both sides (the value :func:`pchip_eval` gives there)."""
+    lo, d = pchip_locate(x, knots)
+    if lo < 0:
         return coef[3, 0], 0.0
-    if x >= knots[n - 1]:
-        lo = n - 2
-    else:
-        lo, hi = 0, n - 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if knots[mid] <= x:
-                lo = mid
-            else:
-                hi = mid
-    d = x - knots[lo]
     val = ((coef[0, lo] * d + coef[1, lo]) * d + coef[2, lo]) * d + coef[3, lo]
+    if x >= knots[knots.shape[0] - 1]:
+        return val, 0.0
     der = (3.0 * coef[0, lo] * d + 2.0 * coef[1, lo]) * d + coef[2, lo]
     return val, der
 

@@ -100,3 +100,21 @@ def test_released_drogue_and_default_sequence_agree():
                  (a.downrange_m[-1], b.downrange_m[-1])):
         assert y == pytest.approx(x, rel=1e-6)
     assert abs(b.altitude_m[-1]) < 1e-9
+
+
+def test_pchip_value_and_slope_agree_with_the_held_spline_outside_the_knots():
+    """The Jacobian's spline (value, slope) is the right-hand side's spline: held constant (slope 0)
+    on both sides of the knots; above the last knot it used to extrapolate the last cubic."""
+    from rvw_plugins.trajectory.tables import pchip_eval, pchip_eval_d
+
+    knots = np.array([0.0, 0.8, 1.2, 2.0, 5.0])
+    coef = pchip_coefficients(knots, np.array([0.15, 0.2, 0.35, 0.45, 0.5]))
+    for x in (-1.0, 0.0, 0.5, 1.0, 3.3, 5.0, 7.5, 40.0):
+        v, dv = pchip_eval_d(x, knots, coef)
+        assert v == pytest.approx(pchip_eval(x, knots, coef), abs=1e-15)
+        if x >= 5.0 or x <= 0.0:
+            assert dv == 0.0 and v == pytest.approx(0.5 if x >= 5.0 else 0.15, abs=1e-15)
+        else:  # inside: the derivative of the value (central difference)
+            h = 1e-6
+            fd = (pchip_eval(x + h, knots, coef) - pchip_eval(x - h, knots, coef)) / (2 * h)
+            assert dv == pytest.approx(fd, rel=1e-6, abs=1e-9)
