@@ -15,7 +15,8 @@ and two installations share a folder only when all their sources are the same by
 Not used when ``NUMBA_CACHE_DIR`` is set (numba's own choice is respected), with
 ``RVW_SHARED_CACHE=0``, for code outside the two packages (a user's plugin caches where numba puts
 it), or where the folder cannot be written (numba then caches in ``__pycache__`` as before).
-The newest :data:`KEEP` key folders are kept; older ones are removed when a new one is made.
+The :data:`KEEP` most recently used key folders are kept; older ones are removed when a new one is
+made.
 """
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ KEEP = 4
 PACKAGES = ("rvw_framework", "rvw_plugins")
 
 _installed = False
+_touched = False
 _key: str | None = None
 _roots: dict[str, Path] | None = None
 
@@ -87,7 +89,7 @@ def key() -> str:
 
 
 def _prune(numba_dir: Path, current: str) -> None:
-    """Remove all but the newest :data:`KEEP` key folders (never the current one)."""
+    """Remove all but the :data:`KEEP` most recently used key folders (never the current one)."""
     try:
         folders = sorted((p for p in numba_dir.iterdir() if p.is_dir() and p.name != current),
                          key=lambda p: p.stat().st_mtime, reverse=True)
@@ -95,6 +97,17 @@ def _prune(numba_dir: Path, current: str) -> None:
         return
     for old in folders[KEEP - 1:]:
         shutil.rmtree(old, ignore_errors=True)
+
+
+def _touch(folder: Path) -> None:
+    """Mark the key folder as used now, once per process: pruning keeps the most recently used."""
+    global _touched
+    if not _touched:
+        _touched = True
+        try:
+            os.utime(folder)
+        except OSError:
+            pass
 
 
 def _locator_class():
@@ -134,6 +147,7 @@ def _locator_class():
                 return None  # not writable: numba's next locator (the __pycache__ folder)
             if new:
                 _prune(numba_dir, key())
+            _touch(numba_dir / key())
             return self
 
     return SharedCacheLocator

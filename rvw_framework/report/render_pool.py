@@ -4,8 +4,9 @@ Why: drawing (constrained layout, then the Agg raster and PNG encoding) is most 
 and a report is written when the run has finished, so the other cores are idle. A forked process
 inherits the figures already built in memory, so nothing is pickled but the finished bytes. Where
 fork is unavailable (Windows, macOS' default spawn is not used here), with ``processes=1``, or for a
-few figures, everything is drawn in this process. A child that fails leaves its figures to this
-process, so the result is the same bytes either way.
+few figures, or while other threads run (a forked child could inherit a lock one of them holds),
+everything is drawn in this process. A child that fails, dies or takes longer than
+:data:`CHILD_TIMEOUT_S` leaves its figures to this process, so the result is the same bytes either way.
 
 ``RVW_REPORT_PROCESSES`` overrides the number of processes (1: draw serially).
 """
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import threading
 from typing import Sequence
 
 from matplotlib.figure import Figure
@@ -21,6 +23,8 @@ from rvw_framework.report.style import figure_bytes
 
 #: fewer figures than this per process are not worth a fork
 MIN_FIGURES_PER_PROCESS = 3
+#: how long (s) to wait for a child's figures before drawing them here (a child should take seconds)
+CHILD_TIMEOUT_S = 300.0
 
 
 def default_processes() -> int:
@@ -58,7 +62,7 @@ def render_figures(figs: Sequence[Figure], formats: Sequence[str] = ("png",),
     figs = list(figs)
     n = default_processes() if processes is None else max(int(processes), 1)
     n = min(n, max(len(figs) // MIN_FIGURES_PER_PROCESS, 1))
-    if n <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+    if n <= 1 or "fork" not in multiprocessing.get_all_start_methods() or threading.active_count() > 1:
         return _draw(figs, range(len(figs)), formats)
     ctx = multiprocessing.get_context("fork")
     # round robin: the report's figures come in kinds (shape views, surface maps, histories), so
@@ -84,12 +88,15 @@ def render_figures(figs: Sequence[Figure], formats: Sequence[str] = ("png",),
         result = None
         if recv is not None:
             try:
-                status, payload = recv.recv()
-                result = payload if status == "ok" else None
+                if recv.poll(CHILD_TIMEOUT_S):
+                    status, payload = recv.recv()
+                    result = payload if status == "ok" else None
             except (EOFError, OSError):  # the child died before sending
                 result = None
             finally:
                 recv.close()
+                if result is None and p.is_alive():
+                    p.terminate()
                 p.join()
         if result is None:
             result = _draw(figs, share, formats)

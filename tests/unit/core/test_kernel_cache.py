@@ -119,3 +119,16 @@ def test_a_second_installation_loads_what_the_first_compiled(tmp_path):
     # T_w^4 eps sigma = q0 + s T_w at the root (eq. 4 with a linear flux)
     t = float(out[1][1])
     assert abs(0.85 * 5.670374419e-8 * t ** 4 - (2e5 - 20.0 * t)) < 1e-6 * 2e5
+
+
+def test_use_marks_the_key_folder_as_recent(tmp_path, monkeypatch):
+    """A process that uses a key folder touches it, so pruning removes the least recently used."""
+    from numba.core import config
+    monkeypatch.setenv("RVW_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(config, "CACHE_DIR", "")
+    monkeypatch.setattr(kernel_cache, "_touched", False)
+    folder = tmp_path / "cache" / "numba" / kernel_cache.key()
+    folder.mkdir(parents=True)
+    os.utime(folder, (1000, 1000))
+    _locator().from_function(re_mod._linear_equilibrium_kernel.py_func, re_mod.__file__)
+    assert folder.stat().st_mtime > 1e9

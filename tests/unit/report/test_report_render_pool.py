@@ -77,3 +77,31 @@ def test_report_page_draws_figures_when_rendered(tmp_path):
     assert all(b"<svg" in (tmp_path / "figs" / f"f{k}.svg").read_bytes()[:500] for k in range(4))
     assert len(rep.figure_files) == 8
     assert rep.render().count("<img ") == 4  # a second render draws nothing again
+
+
+@needs_fork
+def test_a_child_that_hangs_is_given_up_and_its_figures_drawn_here(monkeypatch):
+    import time
+    figs = _figures(6)
+    serial = [figure_bytes(f, "png") for f in figs]
+    monkeypatch.setattr(render_pool, "_child", lambda *a: time.sleep(60))
+    monkeypatch.setattr(render_pool, "CHILD_TIMEOUT_S", 1.0)
+    t0 = time.perf_counter()
+    drawn = render_pool.render_figures(figs, ("png",), processes=2)
+    assert [d["png"] for d in drawn] == serial and time.perf_counter() - t0 < 30
+
+
+def test_no_fork_while_other_threads_run(monkeypatch):
+    import threading
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait, daemon=True)
+    t.start()
+    try:
+        monkeypatch.setattr(render_pool.multiprocessing, "get_context",
+                            lambda *a: (_ for _ in ()).throw(AssertionError("forked with a thread running")))
+        figs = _figures(6)
+        assert [d["png"] for d in render_pool.render_figures(figs, ("png",), processes=2)] == \
+            [figure_bytes(f, "png") for f in figs]
+    finally:
+        stop.set()
+        t.join()
