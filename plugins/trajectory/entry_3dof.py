@@ -152,6 +152,8 @@ class Entry3DOF(Planar3DOF):
         alpha_grid_step_deg: float = 1.0,
         terminal_altitude_m: float = 0.0,
     ):
+        # before the base class's checks: whether alpha_default_deg is used (see _alpha_default_used)
+        self._own_alpha_default = alpha_node_velocities_m_s is not None and alpha_nodes_default_deg is not None
         super().__init__(
             entry_altitude_m=entry_altitude_m, entry_velocity_m_s=entry_velocity_m_s, earth_radius_m=earth_radius_m,
             g0_m_s2=g0_m_s2, alpha_low_deg=alpha_low_deg, mach_ramp_high=mach_ramp_high, mach_ramp_low=mach_ramp_low,
@@ -220,6 +222,10 @@ class Entry3DOF(Planar3DOF):
                     f"None, a number or {len(an)} numbers within alpha_bounds_deg {list(ab)}")
             self._alpha_defaults = [float(x) for x in ad]
 
+    def _alpha_default_used(self) -> bool:
+        """alpha_default_deg is unused when the alpha nodes have their own default."""
+        return not self._own_alpha_default
+
     # -- contract ------------------------------------------------------------------------------
     def bank_variable_names(self) -> list[str]:
         """``bank_1_deg`` ... ``bank_n_deg``, one per node of ``bank_node_velocities_m_s`` (in its order)."""
@@ -233,12 +239,13 @@ class Entry3DOF(Planar3DOF):
         """planar-3dof's ``alpha_deg`` (or the alpha nodes ``alpha_k_deg``) and ``gamma0_deg``, then
         the bank nodes ``bank_k_deg``."""
         lo, hi = float(self.bank_bounds_deg[0]), float(self.bank_bounds_deg[1])
-        base = super().variables()
-        if self.alpha_node_velocities_m_s is not None:
+        if self.alpha_node_velocities_m_s is None:
+            base = super().variables()
+        else:  # the nodes replace alpha_deg (whose default need not lie within the bounds, then)
             alo, ahi = float(self.alpha_bounds_deg[0]), float(self.alpha_bounds_deg[1])
             base = [Variable(name, alo, ahi, dflt, "deg", f"angle of attack at V = {float(v):g} m/s")
                     for name, v, dflt in zip(self.alpha_variable_names(), self.alpha_node_velocities_m_s,
-                                             self._alpha_defaults)] + [b for b in base if b.name != "alpha_deg"]
+                                             self._alpha_defaults)] + [self._gamma0_variable()]
         return base + [
             Variable(name, lo, hi, dflt, "deg", f"bank angle at V = {float(v):g} m/s (positive: right)")
             for name, v, dflt in zip(self.bank_variable_names(), self.bank_node_velocities_m_s, self._bank_defaults)

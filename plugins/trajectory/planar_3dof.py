@@ -129,11 +129,17 @@ class Planar3DOF(Configurable):
             require(isinstance(b, (list, tuple)) and len(b) == 2 and all(is_number(x) for x in b) and b[0] <= b[1],
                     name, b, "[lower, upper] with lower <= upper")
         require(self.gamma0_bounds_deg[1] < 0, "gamma0_bounds_deg", gamma0_bounds_deg, "negative angles (a descent)")
-        require(self.alpha_bounds_deg[0] <= alpha_default_deg <= self.alpha_bounds_deg[1], "alpha_default_deg",
-                alpha_default_deg, f"within alpha_bounds_deg {list(alpha_bounds_deg)}")
+        if self._alpha_default_used():
+            require(self.alpha_bounds_deg[0] <= alpha_default_deg <= self.alpha_bounds_deg[1], "alpha_default_deg",
+                    alpha_default_deg, f"within alpha_bounds_deg {list(alpha_bounds_deg)}")
         require(self.gamma0_bounds_deg[0] <= gamma0_default_deg <= self.gamma0_bounds_deg[1], "gamma0_default_deg",
                 gamma0_default_deg, f"within gamma0_bounds_deg {list(gamma0_bounds_deg)}")
         self._chutes = self._parse_chutes(parachutes)
+
+    def _alpha_default_used(self) -> bool:
+        """Whether ``alpha_default_deg`` is some variable's default (a subclass with its own angle
+        schedule may not use it, and then need not check it)."""
+        return True
 
     @staticmethod
     def _parse_chutes(chutes: Any) -> list[dict[str, float]]:
@@ -165,9 +171,12 @@ class Planar3DOF(Configurable):
         return [
             Variable("alpha_deg", float(self.alpha_bounds_deg[0]), float(self.alpha_bounds_deg[1]),
                      float(self.alpha_default_deg), "deg", "hypersonic angle of attack"),
-            Variable("gamma0_deg", float(self.gamma0_bounds_deg[0]), float(self.gamma0_bounds_deg[1]),
-                     float(self.gamma0_default_deg), "deg", "entry flight-path angle (negative: descending)"),
+            self._gamma0_variable(),
         ]
+
+    def _gamma0_variable(self) -> Variable:
+        return Variable("gamma0_deg", float(self.gamma0_bounds_deg[0]), float(self.gamma0_bounds_deg[1]),
+                        float(self.gamma0_default_deg), "deg", "entry flight-path angle (negative: descending)")
 
     def _param(self, params: Mapping[str, float], name: str) -> float:
         default = self.alpha_default_deg if name == "alpha_deg" else self.gamma0_default_deg

@@ -106,3 +106,15 @@ def test_terminal_condition_quantities():
         rvw.create("quantity", "final_velocity_error", target_m_s=-1.0)
     with pytest.raises(OptionError, match="target_deg"):
         rvw.create("quantity", "final_flight_path_angle_error", target_deg=95.0)
+
+
+def test_alpha_default_is_not_checked_when_the_nodes_have_their_own_default():
+    """With alpha nodes and alpha_nodes_default_deg, alpha_default_deg is unused, so its planar-3dof
+    default (40 deg) outside narrower bounds is no error; it is still checked when it is the nodes'
+    default."""
+    tr = _entry(alpha_default_deg=40.0)  # bounds [10, 30], nodes default 17
+    assert {v.name: v.default for v in tr.variables()}["alpha_1_deg"] == 17.0
+    with pytest.raises(OptionError, match="alpha_default_deg"):
+        _entry(alpha_default_deg=40.0, alpha_nodes_default_deg=None)
+    with pytest.raises(OptionError, match="alpha_default_deg"):
+        rvw.create("trajectory", "planar-3dof", alpha_bounds_deg=[10.0, 30.0])  # alpha_deg's default
