@@ -22,6 +22,7 @@ import numpy as np
 from rvw_framework.optimisation.archive import (
     ARCHIVE_NAME, Archive, ArchiveDamaged, as_archived, dumps, now_iso, salvage_archive, x_key,
 )
+from rvw_framework.optimisation.run_lifecycle import mark_stopped, release
 from rvw_framework.optimisation.run_folder import BEST_NAME, HISTORY_NAME, RUN_FILES, STUDY_NAME, RunFolder
 from rvw_framework.errors import RvwError
 from rvw_framework.optimisation.execution import align_g, study_config_json
@@ -274,19 +275,12 @@ def run_study(study: "Study", out_dir: str | Path | None = None, resume: bool = 
         write_live("finished")
     except BaseException as exc:
         write_live("failed" if isinstance(exc, RvwError) else "interrupted")
-        if archive is not None:
-            try:
-                archive.set_meta(status="failed" if isinstance(exc, RvwError) else "interrupted")
-            except Exception:  # the original error matters more
-                pass
+        mark_stopped(archive, exc)
         if backend is not None:
             backend.close()
         raise
     finally:
-        if archive is not None:
-            archive.close()
-        if folder is not None:
-            folder.unlock()
+        release(archive, folder)
     return result
 
 

@@ -33,6 +33,7 @@ import numpy as np
 
 from rvw_framework.errors import RvwError
 from rvw_framework.optimisation.archive import ARCHIVE_NAME, Archive, as_archived, now_iso
+from rvw_framework.optimisation.run_lifecycle import mark_stopped, release
 from rvw_framework.optimisation.run_folder import LOCK_NAME, STUDY_NAME, RunFolder
 from rvw_framework.uncertainty.dispersions import METHODS, SAMPLE_PREFIX
 
@@ -218,20 +219,13 @@ def run_montecarlo(study: Any, design: Mapping[str, float] | None, samples: int,
         if archive is not None:
             archive.set_meta(status="finished", finished=now_iso())
     except BaseException as exc:
-        if archive is not None:
-            try:
-                flush()  # what completed is kept (a kill -9 cannot, and resume re-evaluates it)
-                archive.set_meta(status="failed" if isinstance(exc, RvwError) else "interrupted")
-            except Exception:
-                pass
+        # what completed is kept (a kill -9 cannot, and resume re-evaluates it)
+        mark_stopped(archive, exc, before=flush)
         if backend is not None:
             backend.close()
         raise
     finally:
-        if archive is not None:
-            archive.close()
-        if folder is not None:
-            folder.unlock()
+        release(archive, folder)
     return MonteCarloResult(run_dir, full, method, list(study.dispersions.columns), X,
                             [done[i] for i in range(samples)], n_new, time.perf_counter() - t0,
                             backend_name, n_workers, meta, constraint_limits(study))
