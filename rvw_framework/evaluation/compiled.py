@@ -18,7 +18,6 @@ is compiled here as before.
 from __future__ import annotations
 
 import os
-import threading
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -113,14 +112,9 @@ HELPER_TIMEOUT_S = 300.0
 def can_split() -> bool:
     """Whether :func:`warm_up` compiles in two processes: a second core, ``fork`` (POSIX), one
     thread here (forking a threaded process can deadlock the child), and not RVW_COMPILE_PROCESSES=1."""
-    import multiprocessing as mp
+    from rvw_framework.forking import fork_is_safe, usable_cores
 
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        cores = os.cpu_count() or 1
-    return (cores >= 2 and "fork" in mp.get_all_start_methods() and threading.active_count() == 1
-            and os.environ.get("RVW_COMPILE_PROCESSES", "") != "1")
+    return usable_cores() >= 2 and fork_is_safe() and os.environ.get("RVW_COMPILE_PROCESSES", "") != "1"
 
 
 def split_compilation(study: Any, timeout_s: float = HELPER_TIMEOUT_S) -> CompileWatch:

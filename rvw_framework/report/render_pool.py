@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-import threading
 from typing import Sequence
 
 from matplotlib.figure import Figure
 
+from rvw_framework.forking import fork_is_safe, usable_cores
 from rvw_framework.report.style import figure_bytes
 
 #: fewer figures than this per process are not worth a fork
@@ -32,14 +32,13 @@ def default_processes() -> int:
     env = os.environ.get("RVW_REPORT_PROCESSES", "").strip()
     if env:
         try:
-            return max(int(env), 1)
+            n = int(env)
         except ValueError:
-            raise ValueError(f"RVW_REPORT_PROCESSES must be a positive integer; got {env!r}") from None
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # not Linux
-        cores = os.cpu_count() or 1
-    return max(min(cores, 4), 1)
+            n = 0
+        if n < 1:
+            raise ValueError(f"RVW_REPORT_PROCESSES must be a positive integer (1: draw serially); got {env!r}")
+        return n
+    return min(usable_cores(), 4)
 
 
 def _draw(figs: Sequence[Figure], indices: Sequence[int], formats: Sequence[str]) -> list[dict[str, bytes]]:
@@ -62,7 +61,7 @@ def render_figures(figs: Sequence[Figure], formats: Sequence[str] = ("png",),
     figs = list(figs)
     n = default_processes() if processes is None else max(int(processes), 1)
     n = min(n, max(len(figs) // MIN_FIGURES_PER_PROCESS, 1))
-    if n <= 1 or "fork" not in multiprocessing.get_all_start_methods() or threading.active_count() > 1:
+    if n <= 1 or not fork_is_safe():
         return _draw(figs, range(len(figs)), formats)
     ctx = multiprocessing.get_context("fork")
     # round robin: the report's figures come in kinds (shape views, surface maps, histories), so

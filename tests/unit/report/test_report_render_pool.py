@@ -58,9 +58,10 @@ def test_few_figures_or_one_process_draw_here(monkeypatch):
 
 
 def test_bad_process_count_is_named(monkeypatch):
-    monkeypatch.setenv("RVW_REPORT_PROCESSES", "two")
-    with pytest.raises(ValueError, match="RVW_REPORT_PROCESSES.*'two'"):
-        render_pool.default_processes()
+    for bad in ("two", "0", "-2"):  # 0 or fewer used to pass silently as 1
+        monkeypatch.setenv("RVW_REPORT_PROCESSES", bad)
+        with pytest.raises(ValueError, match=f"RVW_REPORT_PROCESSES.*'{bad}'"):
+            render_pool.default_processes()
 
 
 def test_report_page_draws_figures_when_rendered(tmp_path):
