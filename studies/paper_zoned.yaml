@@ -118,8 +118,10 @@ optimiser:                    # Table 2
   offspring: 50               # new individuals at each generation
   initial_population: 100     # "extended" starting population: sample 100, keep the best 50
   constraint_handling: deb   # as studies/paper.yaml: Deb's feasibility rules on normalised violations
-  refine_evaluations: 1000    # as studies/paper.yaml: the last 1,000 of the 4,100 evaluations are a
-                              #   compass search from the GA's best
+  refine_evaluations: 1000    # the last 1,000 of the 4,100 evaluations are a compass search (step 0.05)
+                              #   from the GA's best: the settings this study's figures were measured
+                              #   with (studies/paper.yaml has since moved to 1,500, a bound poll and
+                              #   epsilon levels)
   m_teo_kg: 100000.0          # eq. (11) m_TEO (used only by constraint_handling: penalty)
 
 parallel: {backend: process}  # workers default to all cores

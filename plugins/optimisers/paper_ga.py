@@ -22,7 +22,9 @@ this project's and are options:
   survive (pymoo's FitnessSurvival: by constraint violation, then F; with a population constraint
   handling, by that handling's order).
 - *Refinement* (not in the paper; ``refine_evaluations``, default 0): the last evaluations of the
-  budget go to a compass search from the best survivor (see ``refinement.py``).
+  budget go to a compass search from the best survivor (see ``refinement.py``). With
+  ``refine_epsilon`` > 0 its comparisons count a normalised violation up to eps as feasible, eps
+  shrinking to 0 over the first ``refine_epsilon_fraction`` of those evaluations.
 """
 from __future__ import annotations
 
@@ -121,9 +123,10 @@ class ExtendedStartGA(GA):
 
     def __init__(self, n_initial: int, refine_evaluations: int = 0, total_evaluations: int | None = None,
                  refine_step: float = 0.05, handling: Handling | None = None, refine_first_step: float | None = None,
-                 **kwargs):
+                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.0, **kwargs):
         super().__init__(**kwargs)
         self.refine_first_step = refine_first_step
+        self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction
         self.n_initial = n_initial
         self.refine_evaluations, self.total_evaluations = refine_evaluations, total_evaluations
         self.refine_step, self.handling = refine_step, handling
@@ -144,7 +147,9 @@ class ExtendedStartGA(GA):
 
         if self.compass is None:
             self.compass = CompassSearch(self.problem.xl, self.problem.xu, self.handling, self.refine_step,
-                                         first_step=self.refine_first_step)
+                                         first_step=self.refine_first_step, epsilon=self.refine_epsilon,
+                                         epsilon_evaluations=round(self.refine_epsilon_fraction
+                                                                   * self.refine_evaluations))
             self.compass.start(self.pop.get("X"), self.pop.get("F"), population_G(self.pop))
         X = self.compass.propose()[: max(self.total_evaluations - self.evaluator.n_eval, 0)]
         if len(X) == 0:
@@ -175,7 +180,8 @@ class PaperGA(Configurable):
                  initial_population: int = 100, crossover_rate: float = 0.9,
                  mutation_rate_start: float = 0.2, mutation_rate_end: float = 0.02, mutation_sigma: float = 0.1,
                  scaling_floor: float = 0.05, eliminate_duplicates: bool = True, max_evaluations: int | None = None,
-                 refine_evaluations: int = 0, refine_step: float = 0.05, refine_first_step: float | None = None):
+                 refine_evaluations: int = 0, refine_step: float = 0.05, refine_first_step: float | None = None,
+                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.5):
         require(isinstance(generations, int) and generations >= 1, "generations", generations, "an integer >= 1")
         require(isinstance(pop_size, int) and pop_size >= 2, "pop_size", pop_size, "an integer >= 2")
         require(isinstance(offspring, int) and offspring >= 2, "offspring", offspring, "an integer >= 2")
@@ -218,6 +224,14 @@ class PaperGA(Configurable):
                 or refine_first_step > refine_step, "refine_first_step", refine_first_step,
                 f"null or a step above refine_step ({refine_step}): the first poll's wider step")
         self.refine_first_step = refine_first_step
+        require(is_number(refine_epsilon) and refine_epsilon >= 0.0, "refine_epsilon", refine_epsilon,
+                "a normalised violation >= 0 that the refinement first counts as feasible (0: Deb's rules)")
+        require(is_number(refine_epsilon_fraction) and 0.0 < refine_epsilon_fraction <= 1.0,
+                "refine_epsilon_fraction", refine_epsilon_fraction,
+                "the fraction of refine_evaluations in (0, 1] after which the refinement's epsilon is 0")
+        require(not (is_number(refine_epsilon) and refine_epsilon > 0.0) or refine_evaluations != 0,
+                "refine_epsilon", refine_epsilon, "0 when refine_evaluations is 0 (there is no refinement to relax)")
+        self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction
 
     @property
     def total_evaluations(self) -> int:
@@ -240,6 +254,7 @@ class PaperGA(Configurable):
             n_initial=self.initial_population,
             refine_evaluations=self.refine_evaluations, total_evaluations=self.total_evaluations,
             refine_step=self.refine_step, handling=handling, refine_first_step=self.refine_first_step,
+            refine_epsilon=self.refine_epsilon, refine_epsilon_fraction=self.refine_epsilon_fraction,
             pop_size=self.pop_size,
             n_offsprings=self.offspring,
             sampling=FloatRandomSampling(),

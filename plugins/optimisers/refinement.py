@@ -9,6 +9,18 @@ them; those that do not move are dropped), plus, after a successful poll, the pa
 x + (x - x_previous). The best point under Deb's rules (feasible first, then mass; infeasible by
 normalised violation) replaces the incumbent if it beats it; an unsuccessful poll halves the step.
 
+With ``epsilon`` > 0 the comparisons are epsilon-level ones (T. Takahama, S. Sakai, "Constrained
+optimization by applying the alpha constrained method to the nonlinear simplex method with
+mutations", IEEE Trans. Evol. Comput. 9 (2005) 437-451; the same idea as the progressive barrier of
+C. Audet, J. E. Dennis, SIAM J. Optim. 20 (2009) 445-472): a design whose normalised violation is at
+most eps(n) counts as feasible, with eps(n) = epsilon (1 - n / epsilon_evaluations)^2 after n
+evaluations and 0 from ``epsilon_evaluations`` on, when the search is plain Deb's rules again. Why:
+at a design on both temperature limits almost every coordinate move that saves mass breaks one of
+them, so a feasibility-first compass crawls along the limits with ever smaller steps, or restores
+feasibility at a large cost in mass. Counting slight violations as feasible lets it walk to lighter
+designs over the slightly infeasible side, and the shrinking eps brings it back onto the limits
+(evidence in the README).
+
 Why: the GAs locate the feasible sliver but scatter inside it (the paper GA's decaying mutation
 stalls a few per cent above the sliver's best point; see FEAS evidence in the README). A compass
 search from the GA's best walks along the active bounds and down to the active temperature limits.
@@ -25,7 +37,7 @@ import numpy as np
 from pymoo.core.algorithm import Algorithm
 from pymoo.core.population import Population
 
-from rvw_framework import Component, Configurable, hookimpl, require
+from rvw_framework import Component, Configurable, hookimpl, is_number, require
 from rvw_framework.optimisation.constraint_handling import DebHandling, Handling, deb_order, population_G
 
 
@@ -33,7 +45,8 @@ class CompassSearch:
     """The state of one compass search in the unit cube of the design space (see the module docstring)."""
 
     def __init__(self, xl: np.ndarray, xu: np.ndarray, handling: Handling | None = None, step: float = 0.05,
-                 min_step: float = 1e-5, first_step: float | None = None):
+                 min_step: float = 1e-5, first_step: float | None = None, epsilon: float = 0.0,
+                 epsilon_evaluations: int = 0):
         self.xl, self.xu = np.asarray(xl, dtype=float), np.asarray(xu, dtype=float)
         self.span = np.where(self.xu > self.xl, self.xu - self.xl, 1.0)
         self.handling = handling if handling is not None else DebHandling()
@@ -44,6 +57,8 @@ class CompassSearch:
         self.move: np.ndarray | None = None  # last successful move (for the pattern point)
         # first_step: a wider first poll (1: every bound), repeated while it succeeds, then ``step``
         self.base_step = self.step
+        self.epsilon0, self.epsilon_evaluations = float(epsilon), int(epsilon_evaluations)
+        self.n_evaluated = 0  # poll points taken by update(), for the epsilon schedule
         if first_step is not None:
             self.step = float(first_step)
 
@@ -60,6 +75,11 @@ class CompassSearch:
 
     def propose(self) -> np.ndarray:
         """The next poll (design vectors, (K, n)); empty once the step is below ``min_step``."""
+        if self.step < self.min_step and self.epsilon() > 0.0:
+            # converged while slight violations still counted as feasible: the incumbent may
+            # break a limit, so the relaxation ends here and a search under Deb's rules restarts
+            self.epsilon_evaluations = self.n_evaluated
+            self.step, self.move = self.base_step, None
         if self.step < self.min_step:
             return np.zeros((0, self.u.size))
         pts = []
@@ -74,13 +94,24 @@ class CompassSearch:
         U = U[np.any(np.abs(U - self.u) > 0.0, axis=1)]
         return self.xl + U * self.span
 
+    def epsilon(self) -> float:
+        """The normalised violation that still counts as feasible now (0: Deb's rules)."""
+        if self.epsilon0 <= 0.0 or self.n_evaluated >= self.epsilon_evaluations:
+            return 0.0
+        return self.epsilon0 * (1.0 - self.n_evaluated / self.epsilon_evaluations) ** 2
+
     def update(self, X: np.ndarray, F: np.ndarray, G: np.ndarray) -> bool:
         """Take the poll's results; True when the incumbent moved."""
+        eps = self.epsilon()  # the level this poll was proposed under
+        self.n_evaluated += len(X)
         F = np.asarray(F, dtype=float).reshape(len(X), -1)
         G = np.atleast_2d(np.asarray(G, dtype=float)).reshape(len(X), -1)
         allF = np.concatenate([[[self.f]], F])
         allG = np.concatenate([self.G[None, :], G])
-        best = int(deb_order(allF, self.handling.violation(allG))[0])  # ties keep the incumbent (index 0)
+        v = self.handling.violation(allG)
+        if eps > 0.0:
+            v = np.where(v <= eps, 0.0, v)
+        best = int(deb_order(allF, v)[0])  # ties keep the incumbent (index 0)
         if best == 0:
             self.step = self.base_step if self.step > self.base_step else 0.5 * self.step
             self.move = None
@@ -94,16 +125,19 @@ class CompassSearch:
 class CompassSearchAlgorithm(Algorithm):
     """pymoo Algorithm running a :class:`CompassSearch` from ``x0`` (design vector) until its termination."""
 
-    def __init__(self, x0: np.ndarray, step: float = 0.05, min_step: float = 1e-5, **kwargs):
+    def __init__(self, x0: np.ndarray, step: float = 0.05, min_step: float = 1e-5, epsilon: float = 0.0,
+                 epsilon_evaluations: int = 0, **kwargs):
         super().__init__(**kwargs)
         self.x0 = np.asarray(x0, dtype=float)
         self.step0, self.min_step = step, min_step
+        self.epsilon, self.epsilon_evaluations = epsilon, epsilon_evaluations
         self.search: CompassSearch | None = None
 
     def _setup(self, problem, **kwargs):
         from rvw_framework.optimisation.constraint_handling import handling_of
 
-        self.search = CompassSearch(problem.xl, problem.xu, handling_of(problem), self.step0, self.min_step)
+        self.search = CompassSearch(problem.xl, problem.xu, handling_of(problem), self.step0, self.min_step,
+                                    epsilon=self.epsilon, epsilon_evaluations=self.epsilon_evaluations)
 
     def _initialize_infill(self):
         return Population.new(X=np.clip(self.x0, self.problem.xl, self.problem.xu)[None, :])
@@ -133,17 +167,24 @@ class CompassSearchAlgorithm(Algorithm):
 
 class CompassSearchOptimiser(Configurable):
     """Compass search from ``x0`` (design variable values by name; missing names take the study's
-    defaults), for ``max_evaluations``. ``step``: initial step, a fraction of each variable's range."""
+    defaults), for ``max_evaluations``. ``step``: initial step, a fraction of each variable's range.
+    ``epsilon`` / ``epsilon_fraction``: epsilon-level comparisons over the first ``epsilon_fraction``
+    of the evaluations (see the module docstring; 0: Deb's rules throughout)."""
 
     def __init__(self, x0: Mapping[str, float] | None = None, max_evaluations: int = 2000, step: float = 0.05,
-                 min_step: float = 1e-5):
+                 min_step: float = 1e-5, epsilon: float = 0.0, epsilon_fraction: float = 0.5):
         require(x0 is None or isinstance(x0, Mapping), "x0", x0, "a mapping of design variable names to values")
         require(isinstance(max_evaluations, int) and max_evaluations >= 1, "max_evaluations", max_evaluations,
                 "an integer >= 1")
         require(0.0 < step <= 1.0, "step", step, "a fraction of the variable range in (0, 1] (1: the first poll tries every bound)")
         require(0.0 < min_step < step, "min_step", min_step, "a positive fraction below step")
+        require(is_number(epsilon) and epsilon >= 0.0, "epsilon", epsilon,
+                "a normalised violation >= 0 that the search first counts as feasible (0: Deb's rules)")
+        require(is_number(epsilon_fraction) and 0.0 < epsilon_fraction <= 1.0, "epsilon_fraction",
+                epsilon_fraction, "the fraction of max_evaluations in (0, 1] after which epsilon is 0")
         self.x0 = dict(x0) if x0 is not None else None
         self.max_evaluations, self.step, self.min_step = max_evaluations, step, min_step
+        self.epsilon, self.epsilon_fraction = epsilon, epsilon_fraction
 
     def algorithm(self, problem) -> CompassSearchAlgorithm:
         study = getattr(problem, "study", None)
@@ -152,7 +193,8 @@ class CompassSearchOptimiser(Configurable):
         else:
             x0 = np.array([self.x0[f"x{i + 1}"] for i in range(problem.n_var)]) if self.x0 else \
                 0.5 * (problem.xl + problem.xu)
-        return CompassSearchAlgorithm(x0, self.step, self.min_step)
+        return CompassSearchAlgorithm(x0, self.step, self.min_step, epsilon=self.epsilon,
+                                      epsilon_evaluations=round(self.epsilon_fraction * self.max_evaluations))
 
     def termination(self):
         return ("n_evals", self.max_evaluations)
