@@ -2,7 +2,9 @@
 design among the given ``best.json`` files, to establish a best-known optimum (prints; no assertions).
 
 Usage: python benchmarks/refine_best.py STUDY.yaml RUN/best.json [RUN2/best.json ...]
-           [--budget 1500] [--step 0.02] [--workers 2] [--out DIR]
+           [--budget 1500] [--step 0.02] [--epsilon 0] [--epsilon-fraction 0.4] [--workers 2] [--out DIR]
+
+--epsilon: the compass's epsilon level (see plugins/optimisers/refinement.py); 0 is Deb's rules.
 """
 from __future__ import annotations
 
@@ -21,6 +23,8 @@ def main() -> None:
     ap.add_argument("best", nargs="+")
     ap.add_argument("--budget", type=int, default=1500)
     ap.add_argument("--step", type=float, default=0.02)
+    ap.add_argument("--epsilon", type=float, default=0.0)
+    ap.add_argument("--epsilon-fraction", type=float, default=0.4)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
@@ -30,7 +34,8 @@ def main() -> None:
     print(f"start: {start['mass_kg']:.2f} kg (feasible {start['feasible']}) from {len(starts)} runs")
     cfg = json.loads(json.dumps(load_study(args.study).config))
     cfg["optimiser"] = {"use": "compass-search", "constraint_handling": cfg["optimiser"].get("constraint_handling", "deb"),
-                        "x0": start["design"], "max_evaluations": args.budget, "step": args.step}
+                        "x0": start["design"], "max_evaluations": args.budget, "step": args.step,
+                        "epsilon": args.epsilon, "epsilon_fraction": args.epsilon_fraction}
     study = Study.from_config(cfg, source=args.study)
     t0 = time.perf_counter()
     res = run_study(study, out_dir=args.out, workers=args.workers, write_files=args.out is not None)

@@ -92,11 +92,16 @@ optimiser:                    # Table 2
   constraint_handling: deb   # not the paper's eq. (11) penalty (studies/paper_literal.yaml): Deb's
                               #   feasibility rules on normalised violations reach the feasible sliver
                               #   (evidence in the README); also penalty, native, epsilon, stochastic-ranking
-  refine_evaluations: 1500    # not in the paper: the last 1,500 of the 4,100 evaluations are a compass
+  refine_evaluations: 2000    # not in the paper: the last 2,000 of the 4,100 evaluations are a compass
                               #   search from the GA's best (the GA alone scatters inside the sliver); the
-                              #   GA proper is 100 + 50 generations of 50
+                              #   GA proper is 100 + 40 generations of 50
   refine_step: 1.0            # the compass's first poll puts each variable on each of its bounds, then
                               #   halves: the GA's basins differ by variables on opposite bounds (README)
+  refine_epsilon: 0.03        # the compass first counts a normalised violation up to 0.03 as feasible
+  refine_epsilon_fraction: 0.4  #   (alone, about 5 % over the wall limit; the scales come from the
+                              #   starting population), shrinking to 0 by 40 % of its evaluations: on
+                              #   both temperature limits a feasibility-first compass crawls, or buys
+                              #   feasibility back at a large cost in mass (README)
   m_teo_kg: 100000.0          # eq. (11) m_TEO (used only by constraint_handling: penalty)
 
 parallel: {backend: process}  # workers default to all cores

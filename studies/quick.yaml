@@ -32,14 +32,15 @@ constraints:
   tps_outer_temperature: {limit: 1760.0, aggregate: max}   # peak ratio, as paper.yaml
   tps_inner_temperature: {limit: 422.0, aggregate: max}
 objective: mass
-optimiser:                    # the paper study's search (Table 2 GA + refinement, 4,100 evaluations) on
+optimiser:                    # Table 2 GA + compass, 4,100 evaluations (paper.yaml's until 2026-12-23) on
   use: paper-ga               #   the coarse mesh: smaller budgets do not reach the feasible sliver (264,
   generations: 80             #   624, 1,488 and 2,008 evaluations all ended infeasible; see the README)
   pop_size: 50
   offspring: 50
   initial_population: 100
-  refine_evaluations: 1500
-  refine_step: 1.0            # first poll on the bounds, as studies/paper.yaml
+  refine_evaluations: 1500    # not paper.yaml's newer search (2,000 evaluations with epsilon levels): on
+  refine_step: 1.0            #   this coarse mesh that ended infeasible on seed 2 (0.02 K over the wall
+                              #   limit) and heavier on seeds 3-4 (README); this one is feasible in 5 of 5
   constraint_handling: deb
   m_teo_kg: 100000.0
 parallel: {backend: process}  # workers default to all cores

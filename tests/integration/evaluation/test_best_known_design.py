@@ -1,5 +1,5 @@
-"""The best-known feasible design of the paper study (studies/designs/best_known_paper.yaml, found by
-`rvw run studies/paper.yaml --set seed=5`; README "Constraint handling") is feasible under the
+"""The best-known feasible design of the paper study (studies/designs/best_known_paper.yaml, found from
+`rvw run studies/paper.yaml --set seed=5` and a compass search; README "Constraint handling") is feasible under the
 shipped study, on both temperature limits, at the mass that run recorded.
 
 Why a pinned mass: the README's comparison of runs against the best-known optimum is only true
@@ -19,7 +19,7 @@ def test_best_known_design_is_feasible_on_both_temperature_limits():
     design = yaml.safe_load((ROOT / "studies" / "designs" / "best_known_paper.yaml").read_text())
     ev = study.evaluate(design)
     assert ev.feasible
-    assert ev.mass_kg == pytest.approx(3417.7703, abs=0.01)
+    assert ev.mass_kg == pytest.approx(3407.3299, abs=0.01)
     limits = ev.constraints
     # both temperature limits active: within 0.01 % of the limit, on the safe side
     assert 0.0 <= limits["tps_outer_temperature"].margin < 1e-4
