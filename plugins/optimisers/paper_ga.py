@@ -39,6 +39,7 @@ from pymoo.operators.sampling.rnd import FloatRandomSampling
 
 from rvw_framework import Component, Configurable, hookimpl, is_number, require
 from rvw_framework.optimisation.constraint_handling import Handling, HandlingSurvival, handling_of, run_progress
+from rvw_plugins.optimisers.refinement import require_epsilon
 
 
 def cosine_scaling(raw_fitness: np.ndarray, floor: float = 0.05) -> np.ndarray:
@@ -123,7 +124,7 @@ class ExtendedStartGA(GA):
 
     def __init__(self, n_initial: int, refine_evaluations: int = 0, total_evaluations: int | None = None,
                  refine_step: float = 0.05, handling: Handling | None = None, refine_first_step: float | None = None,
-                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.0, **kwargs):
+                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.5, **kwargs):
         super().__init__(**kwargs)
         self.refine_first_step = refine_first_step
         self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction
@@ -224,11 +225,8 @@ class PaperGA(Configurable):
                 or refine_first_step > refine_step, "refine_first_step", refine_first_step,
                 f"null or a step above refine_step ({refine_step}): the first poll's wider step")
         self.refine_first_step = refine_first_step
-        require(is_number(refine_epsilon) and refine_epsilon >= 0.0, "refine_epsilon", refine_epsilon,
-                "a normalised violation >= 0 that the refinement first counts as feasible (0: Deb's rules)")
-        require(is_number(refine_epsilon_fraction) and 0.0 < refine_epsilon_fraction <= 1.0,
-                "refine_epsilon_fraction", refine_epsilon_fraction,
-                "the fraction of refine_evaluations in (0, 1] after which the refinement's epsilon is 0")
+        require_epsilon(refine_epsilon, refine_epsilon_fraction, ("refine_epsilon", "refine_epsilon_fraction"),
+                        "refine_evaluations")
         require(not (is_number(refine_epsilon) and refine_epsilon > 0.0) or refine_evaluations != 0,
                 "refine_epsilon", refine_epsilon, "0 when refine_evaluations is 0 (there is no refinement to relax)")
         self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction

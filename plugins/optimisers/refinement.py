@@ -41,6 +41,15 @@ from rvw_framework import Component, Configurable, hookimpl, is_number, require
 from rvw_framework.optimisation.constraint_handling import DebHandling, Handling, deb_order, population_G
 
 
+def require_epsilon(epsilon: float, fraction: float, names: tuple[str, str], budget: str) -> None:
+    """Check an epsilon level and the share of ``budget`` over which it shrinks to 0; a ValueError
+    naming the field otherwise (``names``: the two options' names in the caller)."""
+    require(is_number(epsilon) and epsilon >= 0.0, names[0], epsilon,
+            "a normalised violation >= 0 that the search first counts as feasible (0: Deb's rules)")
+    require(is_number(fraction) and 0.0 < fraction <= 1.0, names[1], fraction,
+            f"the fraction of {budget} in (0, 1] after which the epsilon level is 0")
+
+
 class CompassSearch:
     """The state of one compass search in the unit cube of the design space (see the module docstring)."""
 
@@ -178,10 +187,7 @@ class CompassSearchOptimiser(Configurable):
                 "an integer >= 1")
         require(0.0 < step <= 1.0, "step", step, "a fraction of the variable range in (0, 1] (1: the first poll tries every bound)")
         require(0.0 < min_step < step, "min_step", min_step, "a positive fraction below step")
-        require(is_number(epsilon) and epsilon >= 0.0, "epsilon", epsilon,
-                "a normalised violation >= 0 that the search first counts as feasible (0: Deb's rules)")
-        require(is_number(epsilon_fraction) and 0.0 < epsilon_fraction <= 1.0, "epsilon_fraction",
-                epsilon_fraction, "the fraction of max_evaluations in (0, 1] after which epsilon is 0")
+        require_epsilon(epsilon, epsilon_fraction, ("epsilon", "epsilon_fraction"), "max_evaluations")
         self.x0 = dict(x0) if x0 is not None else None
         self.max_evaluations, self.step, self.min_step = max_evaluations, step, min_step
         self.epsilon, self.epsilon_fraction = epsilon, epsilon_fraction
