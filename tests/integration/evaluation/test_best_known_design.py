@@ -1,6 +1,6 @@
-"""The best-known feasible design of the paper study (studies/designs/best_known_paper.yaml, found from
-`rvw run studies/paper.yaml --set seed=5` and a compass search; README "Constraint handling") is feasible under the
-shipped study, on both temperature limits, at the mass that run recorded.
+"""The best-known feasible design of the paper study (studies/designs/best_known_paper.yaml, found
+from `rvw run studies/paper.yaml --set seed=5` and a compass search; README "Constraint handling")
+is feasible under the shipped study, on both temperature limits, at the mass that run recorded.
 
 Why a pinned mass: the README's comparison of runs against the best-known optimum is only true
 while the model gives this design this mass; a change of the physics or of the mesh shows here."""

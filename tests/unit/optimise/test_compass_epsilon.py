@@ -29,8 +29,12 @@ def _g(p: np.ndarray) -> float:
 
 
 def _run(epsilon: float, budget: int = 300, fraction: float = 0.5) -> tuple[np.ndarray, int]:
-    s = CompassSearch(np.zeros(2), np.ones(2), step=1.0, epsilon=epsilon,
-                      epsilon_evaluations=int(fraction * budget))
+    return _drive(CompassSearch(np.zeros(2), np.ones(2), step=1.0, epsilon=epsilon,
+                                epsilon_evaluations=int(fraction * budget)), budget)
+
+
+def _drive(s: CompassSearch, budget: int) -> tuple[np.ndarray, int]:
+    """Run ``s`` from (0.1, 0.1) on the trap for at most ``budget`` evaluations: (final x, evaluations)."""
     x0 = np.array([0.1, 0.1])
     s.start(x0[None], np.array([[_f(x0)]]), np.array([[_g(x0)]]))
     n = 0
@@ -81,18 +85,9 @@ def test_a_search_converged_under_epsilon_restarts_under_debs_rules():
 
 
 def test_zero_epsilon_is_debs_rules_exactly():
-    a = _run(0.0)
-    s = CompassSearch(np.zeros(2), np.ones(2), step=1.0)  # no epsilon arguments at all
-    x0 = np.array([0.1, 0.1])
-    s.start(x0[None], np.array([[_f(x0)]]), np.array([[_g(x0)]]))
-    n = 0
-    while n < 300:
-        X = s.propose()[: 300 - n]
-        if len(X) == 0:
-            break
-        s.update(X, np.array([[_f(x)] for x in X]), np.array([[_g(x)] for x in X]))
-        n += len(X)
-    assert np.array_equal(a[0], s.x) and a[1] == n
+    x_eps0, n_eps0 = _run(0.0)
+    x, n = _drive(CompassSearch(np.zeros(2), np.ones(2), step=1.0), 300)  # no epsilon arguments at all
+    assert np.array_equal(x_eps0, x) and n_eps0 == n
 
 
 @pytest.mark.parametrize("kwargs, field", [
