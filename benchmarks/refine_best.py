@@ -2,9 +2,11 @@
 design among the given ``best.json`` files, to establish a best-known optimum (prints; no assertions).
 
 Usage: python benchmarks/refine_best.py STUDY.yaml RUN/best.json [RUN2/best.json ...]
-           [--budget 1500] [--step 0.02] [--epsilon 0] [--epsilon-fraction 0.4] [--workers 2] [--out DIR]
+           [--budget 1500] [--step 0.02] [--epsilon 0] [--epsilon-fraction 0.4] [--model-radii 0.5,1,2,4,8]
+           [--workers 2] [--out DIR]
 
 --epsilon: the compass's epsilon level (see plugins/optimisers/refinement.py); 0 is Deb's rules.
+--model-radii: the model search step's radii, multiples of the step (default: none).
 """
 from __future__ import annotations
 
@@ -25,6 +27,7 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=0.02)
     ap.add_argument("--epsilon", type=float, default=0.0)
     ap.add_argument("--epsilon-fraction", type=float, default=0.4)
+    ap.add_argument("--model-radii", default="", help="comma-separated multiples of the step (default: none)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
@@ -35,7 +38,8 @@ def main() -> None:
     cfg = json.loads(json.dumps(load_study(args.study).config))
     cfg["optimiser"] = {"use": "compass-search", "constraint_handling": cfg["optimiser"].get("constraint_handling", "deb"),
                         "x0": start["design"], "max_evaluations": args.budget, "step": args.step,
-                        "epsilon": args.epsilon, "epsilon_fraction": args.epsilon_fraction}
+                        "epsilon": args.epsilon, "epsilon_fraction": args.epsilon_fraction,
+                        "model_radii": [float(r) for r in args.model_radii.split(",") if r.strip()]}
     study = Study.from_config(cfg, source=args.study)
     t0 = time.perf_counter()
     res = run_study(study, out_dir=args.out, workers=args.workers, write_files=args.out is not None)

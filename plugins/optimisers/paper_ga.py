@@ -24,7 +24,9 @@ this project's and are options:
 - *Refinement* (not in the paper; ``refine_evaluations``, default 0): the last evaluations of the
   budget go to a compass search from the best survivor (see ``refinement.py``). With
   ``refine_epsilon`` > 0 its comparisons count a normalised violation up to eps as feasible, eps
-  shrinking to 0 over the first ``refine_epsilon_fraction`` of those evaluations.
+  shrinking to 0 over the first ``refine_epsilon_fraction`` of those evaluations. With
+  ``refine_model_radii`` (multiples of the compass step) each of its batches also holds the points
+  of a model search step: a linear program on the previous batch's one-sided slopes.
 """
 from __future__ import annotations
 
@@ -39,7 +41,7 @@ from pymoo.operators.sampling.rnd import FloatRandomSampling
 
 from rvw_framework import Component, Configurable, hookimpl, is_number, require
 from rvw_framework.optimisation.constraint_handling import Handling, HandlingSurvival, handling_of, run_progress
-from rvw_plugins.optimisers.refinement import require_epsilon
+from rvw_plugins.optimisers.refinement import require_epsilon, require_model_radii
 
 
 def cosine_scaling(raw_fitness: np.ndarray, floor: float = 0.05) -> np.ndarray:
@@ -124,8 +126,10 @@ class ExtendedStartGA(GA):
 
     def __init__(self, n_initial: int, refine_evaluations: int = 0, total_evaluations: int | None = None,
                  refine_step: float = 0.05, handling: Handling | None = None, refine_first_step: float | None = None,
-                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.5, **kwargs):
+                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.5,
+                 refine_model_radii: tuple[float, ...] = (), **kwargs):
         super().__init__(**kwargs)
+        self.refine_model_radii = tuple(refine_model_radii)
         self.refine_first_step = refine_first_step
         self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction
         self.n_initial = n_initial
@@ -150,7 +154,8 @@ class ExtendedStartGA(GA):
             self.compass = CompassSearch(self.problem.xl, self.problem.xu, self.handling, self.refine_step,
                                          first_step=self.refine_first_step, epsilon=self.refine_epsilon,
                                          epsilon_evaluations=round(self.refine_epsilon_fraction
-                                                                   * self.refine_evaluations))
+                                                                   * self.refine_evaluations),
+                                         model_radii=self.refine_model_radii)
             self.compass.start(self.pop.get("X"), self.pop.get("F"), population_G(self.pop))
         X = self.compass.propose()[: max(self.total_evaluations - self.evaluator.n_eval, 0)]
         if len(X) == 0:
@@ -182,7 +187,8 @@ class PaperGA(Configurable):
                  mutation_rate_start: float = 0.2, mutation_rate_end: float = 0.02, mutation_sigma: float = 0.1,
                  scaling_floor: float = 0.05, eliminate_duplicates: bool = True, max_evaluations: int | None = None,
                  refine_evaluations: int = 0, refine_step: float = 0.05, refine_first_step: float | None = None,
-                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.5):
+                 refine_epsilon: float = 0.0, refine_epsilon_fraction: float = 0.5,
+                 refine_model_radii: list[float] | tuple[float, ...] = ()):
         require(isinstance(generations, int) and generations >= 1, "generations", generations, "an integer >= 1")
         require(isinstance(pop_size, int) and pop_size >= 2, "pop_size", pop_size, "an integer >= 2")
         require(isinstance(offspring, int) and offspring >= 2, "offspring", offspring, "an integer >= 2")
@@ -230,6 +236,9 @@ class PaperGA(Configurable):
         require(not (is_number(refine_epsilon) and refine_epsilon > 0.0) or refine_evaluations != 0,
                 "refine_epsilon", refine_epsilon, "0 when refine_evaluations is 0 (there is no refinement to relax)")
         self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction
+        self.refine_model_radii = require_model_radii(refine_model_radii, "refine_model_radii")
+        require(not self.refine_model_radii or refine_evaluations != 0, "refine_model_radii", refine_model_radii,
+                "[] when refine_evaluations is 0 (there is no refinement to search in)")
 
     @property
     def total_evaluations(self) -> int:
@@ -253,6 +262,7 @@ class PaperGA(Configurable):
             refine_evaluations=self.refine_evaluations, total_evaluations=self.total_evaluations,
             refine_step=self.refine_step, handling=handling, refine_first_step=self.refine_first_step,
             refine_epsilon=self.refine_epsilon, refine_epsilon_fraction=self.refine_epsilon_fraction,
+            refine_model_radii=self.refine_model_radii,
             pop_size=self.pop_size,
             n_offsprings=self.offspring,
             sampling=FloatRandomSampling(),

@@ -21,6 +21,22 @@ feasibility at a large cost in mass. Counting slight violations as feasible lets
 designs over the slightly infeasible side, and the shrinking eps brings it back onto the limits
 (evidence in the README).
 
+With ``model_radii`` (multiples of the step, e.g. ``(0.5, 1, 2, 4, 8)``) every batch also holds
+the points of a *search step* in the sense of the search-and-poll framework (A. J. Booker, J. E.
+Dennis, P. D. Frank, D. B. Serafini, V. Torczon, M. W. Trosset, "A rigorous framework for
+optimization of expensive functions by surrogates", Struct. Optim. 17 (1999) 1-13: any finite set
+of trial points may precede the poll; convergence rests on the poll alone). They come from the
+previous batch: every point of it that differs from the incumbent in one coordinate gives a
+one-sided slope of the objective and of each constraint's G, up and down separately, and the
+separable piecewise-linear model built from them (a move d = p - m, p, m >= 0, predicts
+f + s+ . p + s- . m) is minimised subject to predicted G <= 0 by a linear program in the box of
+each radius r x step (within the bounds). Why one-sided: the temperature constraints are maxima
+over panels, with a kink at a design on its limit (a coordinate move either way can heat some
+panel), which a smooth (least-squares or central-difference) linear model averages away; its
+steps then break the limit they were meant to hold. The separable model is what allows a
+coordinated move of several variables, each of which alone breaks a limit (the TPS knee station
+down with the knee thickness up, README).
+
 Why: the GAs locate the feasible sliver but scatter inside it (the paper GA's decaying mutation
 stalls a few per cent above the sliver's best point; see FEAS evidence in the README). A compass
 search from the GA's best walks along the active bounds and down to the active temperature limits.
@@ -41,6 +57,14 @@ from rvw_framework import Component, Configurable, hookimpl, is_number, require
 from rvw_framework.optimisation.constraint_handling import DebHandling, Handling, deb_order, population_G
 
 
+def require_model_radii(radii: object, name: str) -> tuple[float, ...]:
+    """The search step's radii as a tuple of positive numbers (empty: no search step); a ValueError
+    naming the field otherwise."""
+    ok = isinstance(radii, (list, tuple)) and all(is_number(r) and r > 0.0 for r in radii)
+    require(ok, name, radii, "a list of positive multiples of the compass step ([] for no model search step)")
+    return tuple(float(r) for r in radii)
+
+
 def require_epsilon(epsilon: float, fraction: float, names: tuple[str, str], budget: str) -> None:
     """Check an epsilon level and the share of ``budget`` over which it shrinks to 0; a ValueError
     naming the field otherwise (``names``: the two options' names in the caller)."""
@@ -55,7 +79,7 @@ class CompassSearch:
 
     def __init__(self, xl: np.ndarray, xu: np.ndarray, handling: Handling | None = None, step: float = 0.05,
                  min_step: float = 1e-5, first_step: float | None = None, epsilon: float = 0.0,
-                 epsilon_evaluations: int = 0):
+                 epsilon_evaluations: int = 0, model_radii: tuple[float, ...] = ()):
         self.xl, self.xu = np.asarray(xl, dtype=float), np.asarray(xu, dtype=float)
         self.span = np.where(self.xu > self.xl, self.xu - self.xl, 1.0)
         self.handling = handling if handling is not None else DebHandling()
@@ -70,6 +94,9 @@ class CompassSearch:
         self.n_evaluated = 0  # poll points taken by update(), for the epsilon schedule
         if first_step is not None:
             self.step = float(first_step)
+        self.model_radii = tuple(float(r) for r in model_radii)
+        self.model_points = np.zeros((0, self.xl.size))  # the next batch's search-step points (normalised)
+        self.model_successes = 0  # batches whose best point was a search-step point
 
     def start(self, X: np.ndarray, F: np.ndarray, G: np.ndarray) -> None:
         """Take the best of (X, F, G) under Deb's rules as the incumbent."""
@@ -91,7 +118,7 @@ class CompassSearch:
             self.step, self.move = self.base_step, None
         if self.step < self.min_step:
             return np.zeros((0, self.u.size))
-        pts = []
+        pts = list(self.model_points)
         if self.move is not None:
             pts.append(np.clip(self.u + self.move, 0.0, 1.0))
         for i in range(self.u.size):
@@ -121,22 +148,62 @@ class CompassSearch:
         if eps > 0.0:
             v = np.where(v <= eps, 0.0, v)
         best = int(deb_order(allF, v)[0])  # ties keep the incumbent (index 0)
-        if best == 0:
+        allU = np.concatenate([self.u[None, :], (np.asarray(X, dtype=float) - self.xl) / self.span])
+        moved = best > 0
+        if moved:
+            if self.model_points.size and np.any(np.all(np.abs(self.model_points - allU[best]) <= 1e-12, axis=1)):
+                self.model_successes += 1
+            self.move = allU[best] - self.u
+            self.u, self.f, self.G = allU[best].copy(), float(allF[best, 0]), allG[best].copy()
+        else:
             self.step = self.base_step if self.step > self.base_step else 0.5 * self.step
             self.move = None
-            return False
-        u_new = (np.asarray(X[best - 1], dtype=float) - self.xl) / self.span
-        self.move = u_new - self.u
-        self.u, self.f, self.G = u_new, float(allF[best, 0]), allG[best].copy()
-        return True
+        self.model_points = self._model_points(allU, allF, allG) if self.model_radii else self.model_points
+        return moved
+
+    def _model_points(self, U: np.ndarray, F: np.ndarray, G: np.ndarray) -> np.ndarray:
+        """The search step's points (normalised, (K, n)) around the incumbent, from the batch
+        ``U`` (the previous incumbent first) with its objective ``F (K, 1)`` and ``G (K, m)``: the
+        minimiser of the separable one-sided-slope model for each radius (see the module)."""
+        from scipy.optimize import linprog
+
+        n = self.u.size
+        D = U - self.u
+        Y = np.column_stack([F[:, 0] - self.f, G - self.G])
+        one = (np.count_nonzero(D, axis=1) == 1) & np.all(np.isfinite(Y), axis=1)
+        up = np.full((n, Y.shape[1]), np.nan)  # slopes per unit move up / down, [f, G...]
+        down = np.full((n, Y.shape[1]), np.nan)
+        rows = np.flatnonzero(one)
+        var = np.argmax(D[rows] != 0.0, axis=1)
+        h = D[rows, var]
+        up[var[h > 0]] = Y[rows[h > 0]] / h[h > 0, None]
+        down[var[h < 0]] = Y[rows[h < 0]] / -h[h < 0, None]
+        has_up, has_down = ~np.isnan(up[:, 0]), ~np.isnan(down[:, 0])
+        if not (has_up.any() or has_down.any()):
+            return np.zeros((0, n))
+        up[~has_up], down[~has_down] = 0.0, 0.0
+        cost = np.concatenate([up[:, 0], down[:, 0]])
+        A = np.hstack([up[:, 1:].T, down[:, 1:].T]) if Y.shape[1] > 1 else None
+        b = -self.G if A is not None else None
+        pts = []
+        for c in self.model_radii:
+            r = min(c * self.step, 1.0)
+            hi = np.concatenate([np.where(has_up, np.minimum(r, 1.0 - self.u), 0.0),
+                                 np.where(has_down, np.minimum(r, self.u), 0.0)])
+            res = linprog(cost, A_ub=A, b_ub=b, bounds=np.column_stack([np.zeros(2 * n), hi]), method="highs")
+            if res.status != 0 or not res.fun < -1e-9 * max(abs(self.f), 1.0):
+                continue  # no predicted gain (or the model cannot meet the limits within r)
+            pts.append(np.clip(self.u + res.x[:n] - res.x[n:], 0.0, 1.0))
+        return np.unique(np.array(pts), axis=0) if pts else np.zeros((0, n))
 
 
 class CompassSearchAlgorithm(Algorithm):
     """pymoo Algorithm running a :class:`CompassSearch` from ``x0`` (design vector) until its termination."""
 
     def __init__(self, x0: np.ndarray, step: float = 0.05, min_step: float = 1e-5, epsilon: float = 0.0,
-                 epsilon_evaluations: int = 0, **kwargs):
+                 epsilon_evaluations: int = 0, model_radii: tuple[float, ...] = (), **kwargs):
         super().__init__(**kwargs)
+        self.model_radii = tuple(model_radii)
         self.x0 = np.asarray(x0, dtype=float)
         self.step0, self.min_step = step, min_step
         self.epsilon, self.epsilon_evaluations = epsilon, epsilon_evaluations
@@ -146,7 +213,8 @@ class CompassSearchAlgorithm(Algorithm):
         from rvw_framework.optimisation.constraint_handling import handling_of
 
         self.search = CompassSearch(problem.xl, problem.xu, handling_of(problem), self.step0, self.min_step,
-                                    epsilon=self.epsilon, epsilon_evaluations=self.epsilon_evaluations)
+                                    epsilon=self.epsilon, epsilon_evaluations=self.epsilon_evaluations,
+                                    model_radii=self.model_radii)
 
     def _initialize_infill(self):
         return Population.new(X=np.clip(self.x0, self.problem.xl, self.problem.xu)[None, :])
@@ -178,10 +246,12 @@ class CompassSearchOptimiser(Configurable):
     """Compass search from ``x0`` (design variable values by name; missing names take the study's
     defaults), for ``max_evaluations``. ``step``: initial step, a fraction of each variable's range.
     ``epsilon`` / ``epsilon_fraction``: epsilon-level comparisons over the first ``epsilon_fraction``
-    of the evaluations (see the module docstring; 0: Deb's rules throughout)."""
+    of the evaluations (see the module docstring; 0: Deb's rules throughout). ``model_radii``: the
+    model search step's radii as multiples of the step ([]: none)."""
 
     def __init__(self, x0: Mapping[str, float] | None = None, max_evaluations: int = 2000, step: float = 0.05,
-                 min_step: float = 1e-5, epsilon: float = 0.0, epsilon_fraction: float = 0.5):
+                 min_step: float = 1e-5, epsilon: float = 0.0, epsilon_fraction: float = 0.5,
+                 model_radii: list[float] | tuple[float, ...] = ()):
         require(x0 is None or isinstance(x0, Mapping), "x0", x0, "a mapping of design variable names to values")
         require(isinstance(max_evaluations, int) and max_evaluations >= 1, "max_evaluations", max_evaluations,
                 "an integer >= 1")
@@ -191,6 +261,7 @@ class CompassSearchOptimiser(Configurable):
         self.x0 = dict(x0) if x0 is not None else None
         self.max_evaluations, self.step, self.min_step = max_evaluations, step, min_step
         self.epsilon, self.epsilon_fraction = epsilon, epsilon_fraction
+        self.model_radii = require_model_radii(model_radii, "model_radii")
 
     def algorithm(self, problem) -> CompassSearchAlgorithm:
         study = getattr(problem, "study", None)
@@ -200,7 +271,8 @@ class CompassSearchOptimiser(Configurable):
             x0 = np.array([self.x0[f"x{i + 1}"] for i in range(problem.n_var)]) if self.x0 else \
                 0.5 * (problem.xl + problem.xu)
         return CompassSearchAlgorithm(x0, self.step, self.min_step, epsilon=self.epsilon,
-                                      epsilon_evaluations=round(self.epsilon_fraction * self.max_evaluations))
+                                      epsilon_evaluations=round(self.epsilon_fraction * self.max_evaluations),
+                                      model_radii=self.model_radii)
 
     def termination(self):
         return ("n_evals", self.max_evaluations)

@@ -1,0 +1,112 @@
+"""The compass refinement's model search step (``refine_model_radii`` of ``paper-ga``,
+``model_radii`` of ``compass-search``).
+
+Why it is there: on the paper problem the runs that end heavy sit where a coordinated move of two
+variables saves mass (the TPS knee station down with the knee thickness up) but each variable
+alone breaks the inner-face limit, so every coordinate poll fails (README, "Constraint handling").
+The problems below have that trap, and the kink of a constraint that is a maximum over panels, in
+miniature; the expected answers follow from the linear programs by hand.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rvw_plugins.optimisers.paper_ga import PaperGA
+from rvw_plugins.optimisers.refinement import CompassSearch, CompassSearchOptimiser
+
+
+def _f(p: np.ndarray) -> float:
+    return float(-p[0] + 0.5 * p[1])
+
+
+def _g(p: np.ndarray) -> float:
+    """x may grow only with y: the lighter designs lie along the diagonal, away from every axis."""
+    return float(p[0] - p[1])
+
+
+def _drive(s: CompassSearch, x0, budget: int = 400) -> tuple[np.ndarray, int]:
+    x0 = np.asarray(x0, dtype=float)
+    s.start(x0[None], np.array([[_f(x0)]]), np.array([[_g(x0)]]))
+    n = 0
+    while n < budget:
+        X = s.propose()[: budget - n]
+        if len(X) == 0:
+            break
+        s.update(X, np.array([[_f(x)] for x in X]), np.array([[_g(x)] for x in X]))
+        n += len(X)
+    return s.x, n
+
+
+def test_the_coordinate_poll_alone_is_stuck_on_the_diagonal():
+    """From (0.3, 0.3): x up or y down breaks g <= 0, x down or y up costs mass; every poll fails."""
+    x, n = _drive(CompassSearch(np.zeros(2), np.ones(2), step=0.25), [0.3, 0.3])
+    assert x == pytest.approx([0.3, 0.3], abs=0.0)
+    assert n < 100  # it converged (step below min_step), not out of budget
+
+
+def test_the_model_step_moves_both_variables_along_the_limit():
+    """One-sided slopes at (0.3, 0.3): f +-1 in x, +-0.5 in y; g +-1 in x, -+1 in y. The LP in the
+    box of radius r: x + r, y + r (f falls by 0.5 r, g stays 0). Repeated (and the pattern point),
+    it walks up the diagonal to the corner (1, 1): f = -0.5, the problem's optimum."""
+    s = CompassSearch(np.zeros(2), np.ones(2), step=0.25, model_radii=(1.0,))
+    x, _ = _drive(s, [0.3, 0.3])
+    assert _g(x) <= 0.0
+    assert x == pytest.approx([1.0, 1.0], abs=1e-9)
+    assert _f(x) == pytest.approx(-0.5, abs=1e-9)
+    assert s.model_successes >= 1
+
+
+def test_model_points_are_the_lp_answers_for_each_radius():
+    s = CompassSearch(np.zeros(2), np.ones(2), step=0.1, model_radii=(0.5, 1.0))
+    u0 = np.array([0.3, 0.3])
+    s.start(u0[None], np.array([[_f(u0)]]), np.array([[_g(u0)]]))
+    X = s.propose()  # the 4 coordinate neighbours at step 0.1, all worse or infeasible
+    s.update(X, np.array([[_f(x)] for x in X]), np.array([[_g(x)] for x in X]))
+    assert s.step == pytest.approx(0.05)  # the poll failed: step halved, radii 0.025 and 0.05
+    P = s.model_points
+    assert P == pytest.approx(np.array([[0.325, 0.325], [0.35, 0.35]]), abs=1e-12)
+
+
+def test_a_kinked_limit_blocks_the_model_both_ways():
+    """g = |x - 0.3| (a maximum of two panels' limits) at x = 0.3: a central difference sees slope 0
+    and would step x up for free; the one-sided slopes are +1 both ways, so the LP finds no move."""
+    s = CompassSearch(np.zeros(2), np.ones(2), step=0.1, model_radii=(1.0,))
+    f = lambda p: float(-p[0])  # noqa: E731
+    g = lambda p: float(abs(p[0] - 0.3))  # noqa: E731
+    u0 = np.array([0.3, 0.5])
+    s.start(u0[None], np.array([[f(u0)]]), np.array([[g(u0)]]))
+    X = s.propose()
+    s.update(X, np.array([[f(x)] for x in X]), np.array([[g(x)] for x in X]))
+    assert s.model_points.shape == (0, 2)
+
+
+def test_the_model_points_join_the_next_batch_within_the_bounds():
+    s = CompassSearch(np.array([-1.0, 0.0]), np.array([1.0, 4.0]), step=0.1, model_radii=(1.0, 100.0))
+    x0 = np.array([0.9, 3.9])  # near the upper corner: the largest radius must stop at the bounds
+    f = lambda p: float(-p[0] - p[1])  # noqa: E731
+    s.start(x0[None], np.array([[f(x0)]]), np.zeros((1, 0)))
+    X = s.propose()
+    s.update(X, np.array([[f(x)] for x in X]), np.zeros((len(X), 0)))
+    X2 = s.propose()
+    assert np.all(X2 >= s.xl) and np.all(X2 <= s.xu)
+    assert np.any(np.all(np.isclose(X2, [1.0, 4.0]), axis=1))  # radius 100 x step: the corner
+
+
+def test_without_radii_the_search_is_unchanged():
+    a = CompassSearch(np.zeros(2), np.ones(2), step=0.25)
+    b = CompassSearch(np.zeros(2), np.ones(2), step=0.25, model_radii=())
+    assert np.array_equal(_drive(a, [0.1, 0.7])[0], _drive(b, [0.1, 0.7])[0])
+
+
+@pytest.mark.parametrize("bad", [[0.0], [-1.0], ["two"], 2.0])
+def test_bad_radii_name_the_field(bad):
+    with pytest.raises(ValueError, match="refine_model_radii"):
+        PaperGA(refine_evaluations=100, refine_model_radii=bad)
+    with pytest.raises(ValueError, match="model_radii"):
+        CompassSearchOptimiser(model_radii=bad)
+
+
+def test_radii_need_a_refinement():
+    with pytest.raises(ValueError, match="refine_model_radii.*refine_evaluations is 0"):
+        PaperGA(refine_model_radii=[1.0])
