@@ -102,6 +102,10 @@ optimiser:                    # Table 2
                               #   starting population), shrinking to 0 by 40 % of its evaluations: on
                               #   both temperature limits a feasibility-first compass crawls, or buys
                               #   feasibility back at a large cost in mass (README)
+  refine_model_radii: [0.5, 1, 2, 4, 8]   # each compass batch also tries the answers of a linear
+                              #   program on the last batch's one-sided slopes, in boxes of these
+                              #   multiples of the step: moves of several variables at once that
+                              #   each alone break a limit (the TPS knee station, README)
   m_teo_kg: 100000.0          # eq. (11) m_TEO (used only by constraint_handling: penalty)
 
 parallel: {backend: process}  # workers default to all cores

@@ -19,7 +19,7 @@ def test_best_known_design_is_feasible_on_both_temperature_limits():
     design = yaml.safe_load((ROOT / "studies" / "designs" / "best_known_paper.yaml").read_text())
     ev = study.evaluate(design)
     assert ev.feasible
-    assert ev.mass_kg == pytest.approx(3407.3299, abs=0.01)
+    assert ev.mass_kg == pytest.approx(3389.7519, abs=0.01)
     limits = ev.constraints
     # both temperature limits active: within 0.01 % of the limit, on the safe side
     assert 0.0 <= limits["tps_outer_temperature"].margin < 1e-4
