@@ -41,6 +41,8 @@ optimiser:                    # Table 2 GA + compass, 4,100 evaluations (paper.y
   refine_evaluations: 1500    # not paper.yaml's newer search (2,000 evaluations with epsilon levels): on
   refine_step: 1.0            #   this coarse mesh that ended infeasible on seed 2 (0.02 K over the wall
                               #   limit) and heavier on seeds 3-4 (README); this one is feasible in 5 of 5
+  refine_model_radii: [0.5, 1, 2, 4, 8]   # paper.yaml's model search step in the compass (README):
+                              #   seeds 1-5 median 3,441.8 kg with it, 3,590.2 kg without
   constraint_handling: deb
   m_teo_kg: 100000.0
 parallel: {backend: process}  # workers default to all cores
