@@ -82,15 +82,24 @@ def test_a_kinked_limit_blocks_the_model_both_ways():
 
 
 def test_the_model_points_join_the_next_batch_within_the_bounds():
-    s = CompassSearch(np.array([-1.0, 0.0]), np.array([1.0, 4.0]), step=0.1, model_radii=(1.0, 100.0))
-    x0 = np.array([0.9, 3.9])  # near the upper corner: the largest radius must stop at the bounds
-    f = lambda p: float(-p[0] - p[1])  # noqa: E731
-    s.start(x0[None], np.array([[f(x0)]]), np.zeros((1, 0)))
+    """The diagonal trap on a box that is not the unit square, near its upper corner: the poll at
+    step 0.1 fails, and the radius 100 x 0.05 would leave the box, so its point stops on the
+    corner (1, 4); both model points are in the next batch."""
+    xl, xu = np.array([-1.0, 0.0]), np.array([1.0, 4.0])
+    norm = lambda x: (np.asarray(x) - xl) / (xu - xl)  # noqa: E731
+    f = lambda x: _f(norm(x))  # noqa: E731
+    g = lambda x: _g(norm(x))  # noqa: E731
+    s = CompassSearch(xl, xu, step=0.1, model_radii=(1.0, 100.0))
+    x0 = xl + 0.9 * (xu - xl)
+    s.start(x0[None], np.array([[f(x0)]]), np.array([[g(x0)]]))
     X = s.propose()
-    s.update(X, np.array([[f(x)] for x in X]), np.zeros((len(X), 0)))
+    s.update(X, np.array([[f(x)] for x in X]), np.array([[g(x)] for x in X]))
+    assert s.x == pytest.approx(x0)  # the poll failed
+    assert s.model_points == pytest.approx(np.array([[0.95, 0.95], [1.0, 1.0]]), abs=1e-12)
     X2 = s.propose()
-    assert np.all(X2 >= s.xl) and np.all(X2 <= s.xu)
-    assert np.any(np.all(np.isclose(X2, [1.0, 4.0]), axis=1))  # radius 100 x step: the corner
+    assert np.all(X2 >= xl) and np.all(X2 <= xu)
+    for p in ([0.9, 3.8], [1.0, 4.0]):  # the two model points in design units
+        assert np.any(np.all(np.isclose(X2, p), axis=1))
 
 
 def test_without_radii_the_search_is_unchanged():
@@ -110,3 +119,23 @@ def test_bad_radii_name_the_field(bad):
 def test_radii_need_a_refinement():
     with pytest.raises(ValueError, match="refine_model_radii.*refine_evaluations is 0"):
         PaperGA(refine_model_radii=[1.0])
+
+
+def test_without_constraints_the_model_adds_nothing_to_the_poll():
+    """No G (e.g. eq. (11)'s penalty folds the constraints into F): after a failed poll every
+    one-sided slope is >= 0, and after a successful one the only slope is back to the worse point,
+    so the separable model never predicts a gain and the search is the plain compass (README)."""
+    f = lambda p: float((p[0] - 0.3) ** 2 + (p[1] - 0.6) ** 2 + p[0] * p[1])  # noqa: E731
+    a = CompassSearch(np.zeros(2), np.ones(2), step=0.25, model_radii=(0.5, 1.0, 4.0))
+    b = CompassSearch(np.zeros(2), np.ones(2), step=0.25)
+    for s in (a, b):
+        x0 = np.array([0.9, 0.1])
+        s.start(x0[None], np.array([[f(x0)]]), np.zeros((1, 0)))
+        for _ in range(40):
+            X = s.propose()
+            if len(X) == 0:
+                break
+            s.update(X, np.array([[f(x)] for x in X]), np.zeros((len(X), 0)))
+            assert s.model_points.shape[0] == 0
+    assert np.array_equal(a.x, b.x)
+    assert a.model_successes == 0
