@@ -236,9 +236,9 @@ class PaperGA(Configurable):
         require(not (is_number(refine_epsilon) and refine_epsilon > 0.0) or refine_evaluations != 0,
                 "refine_epsilon", refine_epsilon, "0 when refine_evaluations is 0 (there is no refinement to relax)")
         self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction
+        # no error with refine_evaluations 0: turning the refinement off (--set
+        # optimiser.refine_evaluations=0) should not need the radii cleared too; they have no effect
         self.refine_model_radii = require_model_radii(refine_model_radii, "refine_model_radii")
-        require(not self.refine_model_radii or refine_evaluations != 0, "refine_model_radii", refine_model_radii,
-                "[] when refine_evaluations is 0 (there is no refinement to search in)")
 
     @property
     def total_evaluations(self) -> int:

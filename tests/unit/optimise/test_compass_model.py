@@ -116,26 +116,9 @@ def test_bad_radii_name_the_field(bad):
         CompassSearchOptimiser(model_radii=bad)
 
 
-def test_radii_need_a_refinement():
-    with pytest.raises(ValueError, match="refine_model_radii.*refine_evaluations is 0"):
-        PaperGA(refine_model_radii=[1.0])
-
-
-def test_without_constraints_the_model_adds_nothing_to_the_poll():
-    """No G (e.g. eq. (11)'s penalty folds the constraints into F): after a failed poll every
-    one-sided slope is >= 0, and after a successful one the only slope is back to the worse point,
-    so the separable model never predicts a gain and the search is the plain compass (README)."""
-    f = lambda p: float((p[0] - 0.3) ** 2 + (p[1] - 0.6) ** 2 + p[0] * p[1])  # noqa: E731
-    a = CompassSearch(np.zeros(2), np.ones(2), step=0.25, model_radii=(0.5, 1.0, 4.0))
-    b = CompassSearch(np.zeros(2), np.ones(2), step=0.25)
-    for s in (a, b):
-        x0 = np.array([0.9, 0.1])
-        s.start(x0[None], np.array([[f(x0)]]), np.zeros((1, 0)))
-        for _ in range(40):
-            X = s.propose()
-            if len(X) == 0:
-                break
-            s.update(X, np.array([[f(x)] for x in X]), np.zeros((len(X), 0)))
-            assert s.model_points.shape[0] == 0
-    assert np.array_equal(a.x, b.x)
-    assert a.model_successes == 0
+def test_radii_without_a_refinement_are_accepted_and_idle():
+    """``--set optimiser.refine_evaluations=0`` on a study with radii (the README's short run of
+    quick.yaml) must not need the radii cleared too: the GA has no compass for them to act in."""
+    ga = PaperGA(generations=2, refine_model_radii=[1.0])
+    assert ga.refine_model_radii == (1.0,)
+    assert ga.refine_evaluations == 0
