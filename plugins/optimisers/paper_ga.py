@@ -233,11 +233,9 @@ class PaperGA(Configurable):
         self.refine_first_step = refine_first_step
         require_epsilon(refine_epsilon, refine_epsilon_fraction, ("refine_epsilon", "refine_epsilon_fraction"),
                         "refine_evaluations")
-        require(not (is_number(refine_epsilon) and refine_epsilon > 0.0) or refine_evaluations != 0,
-                "refine_epsilon", refine_epsilon, "0 when refine_evaluations is 0 (there is no refinement to relax)")
         self.refine_epsilon, self.refine_epsilon_fraction = refine_epsilon, refine_epsilon_fraction
-        # no error with refine_evaluations 0: turning the refinement off (--set
-        # optimiser.refine_evaluations=0) should not need the radii cleared too; they have no effect
+        # no error with refine_evaluations 0 (here or for refine_epsilon): turning the refinement off
+        # (--set optimiser.refine_evaluations=0) should not need its options cleared too; they are idle
         self.refine_model_radii = require_model_radii(refine_model_radii, "refine_model_radii")
 
     @property

@@ -101,10 +101,11 @@ def test_bad_epsilon_options_name_the_field(kwargs, field):
         PaperGA(refine_evaluations=100, **kwargs)
 
 
-def test_epsilon_without_a_refinement_is_an_error():
-    with pytest.raises(ValueError, match=r"refine_epsilon.*refine_evaluations is 0"):
-        PaperGA(refine_evaluations=0, refine_epsilon=0.02)
-    assert PaperGA(refine_evaluations=0).refine_epsilon == 0.0
+def test_epsilon_without_a_refinement_is_accepted_and_idle():
+    """``rvw run studies/paper.yaml --set optimiser.refine_evaluations=0`` (the GA alone) must not
+    need the epsilon level cleared too; as with ``refine_model_radii``, it has nothing to act on."""
+    ga = PaperGA(refine_evaluations=0, refine_epsilon=0.02)
+    assert ga.refine_epsilon == 0.02 and ga.refine_evaluations == 0
 
 
 def test_compass_search_optimiser_passes_its_epsilon_on():
@@ -122,3 +123,13 @@ def test_compass_search_optimiser_passes_its_epsilon_on():
         CompassSearchOptimiser(epsilon=0.1, epsilon_fraction=0.0)
     with pytest.raises(ValueError, match="epsilon"):
         CompassSearchOptimiser(epsilon=-1.0)
+
+
+def test_the_paper_study_runs_its_ga_alone_with_one_override():
+    from pathlib import Path
+
+    from rvw_framework.evaluation.study import load_study
+
+    root = Path(__file__).resolve().parents[3]
+    study = load_study(root / "studies" / "paper.yaml", overrides=("optimiser.refine_evaluations=0",))
+    assert study.config["optimiser"]["refine_evaluations"] == 0
