@@ -28,35 +28,25 @@ def _g(p: np.ndarray) -> float:
     return min(light, heavy)
 
 
-def _run(epsilon: float, budget: int = 300, fraction: float = 0.5) -> tuple[np.ndarray, int]:
-    return _drive(CompassSearch(np.zeros(2), np.ones(2), step=1.0, epsilon=epsilon,
-                                epsilon_evaluations=int(fraction * budget)), budget)
+@pytest.fixture
+def run(drive):
+    """``run(epsilon)``: the trap from (0.1, 0.1), first poll on the bounds: (final x, evaluations)."""
+    def trap(epsilon: float, budget: int = 300, fraction: float = 0.5) -> tuple[np.ndarray, int]:
+        s = CompassSearch(np.zeros(2), np.ones(2), step=1.0, epsilon=epsilon, epsilon_evaluations=int(fraction * budget))
+        return drive(s, [0.1, 0.1], _f, _g, budget)
+    return trap
 
 
-def _drive(s: CompassSearch, budget: int) -> tuple[np.ndarray, int]:
-    """Run ``s`` from (0.1, 0.1) on the trap for at most ``budget`` evaluations: (final x, evaluations)."""
-    x0 = np.array([0.1, 0.1])
-    s.start(x0[None], np.array([[_f(x0)]]), np.array([[_g(x0)]]))
-    n = 0
-    while n < budget:
-        X = s.propose()[: budget - n]
-        if len(X) == 0:
-            break
-        s.update(X, np.array([[_f(x)] for x in X]), np.array([[_g(x)] for x in X]))
-        n += len(X)
-    return s.x, n
-
-
-def test_deb_restores_by_the_heavy_bound_and_stays_there():
-    x, _ = _run(0.0)
+def test_deb_restores_by_the_heavy_bound_and_stays_there(run):
+    x, _ = run(0.0)
     assert _g(x) <= 0.0
     assert _f(x) == pytest.approx(0.95, abs=1e-3)  # x on 0.95, y on 0: the heavy branch's best
 
 
-def test_epsilon_keeps_the_light_side_and_ends_feasible():
+def test_epsilon_keeps_the_light_side_and_ends_feasible(run):
     """The start's normalised violation is 1 (the scale is its own violation), so eps0 = 1 counts it
     and the band's neighbourhood as feasible; the search ends in the band at its best point."""
-    x, _ = _run(1.0)
+    x, _ = run(1.0)
     assert _g(x) <= 0.0
     assert _f(x) == pytest.approx(0.12, abs=1e-3)  # x = 0, y = 0.6
     assert x == pytest.approx([0.0, 0.6], abs=1e-3)
@@ -74,19 +64,19 @@ def test_schedule_starts_at_epsilon_and_reaches_zero():
     assert levels[3] == 0.0 and levels[4] == 0.0
 
 
-def test_a_search_converged_under_epsilon_restarts_under_debs_rules():
+def test_a_search_converged_under_epsilon_restarts_under_debs_rules(run):
     """A relaxed search whose step collapses (here: eps so wide that the infeasible corner (0, 0)
     looks feasible and optimal) must not stop there: it ends the relaxation and polls again from
     the base step, so it never ends on a point that only the relaxation called feasible."""
-    x, n = _run(3.0)
+    x, n = run(3.0)
     assert n < 300  # converged after the restart, within the budget
     assert _g(x) <= 0.0
     assert _f(x) == pytest.approx(0.95, abs=1e-3)  # from (0, 0) Deb's rules take the heavy bound
 
 
-def test_zero_epsilon_is_debs_rules_exactly():
-    x_eps0, n_eps0 = _run(0.0)
-    x, n = _drive(CompassSearch(np.zeros(2), np.ones(2), step=1.0), 300)  # no epsilon arguments at all
+def test_zero_epsilon_is_debs_rules_exactly(run, drive):
+    x_eps0, n_eps0 = run(0.0)
+    x, n = drive(CompassSearch(np.zeros(2), np.ones(2), step=1.0), [0.1, 0.1], _f, _g, 300)  # no epsilon arguments at all
     assert np.array_equal(x_eps0, x) and n_eps0 == n
 
 

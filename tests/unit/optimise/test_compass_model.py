@@ -25,32 +25,19 @@ def _g(p: np.ndarray) -> float:
     return float(p[0] - p[1])
 
 
-def _drive(s: CompassSearch, x0, budget: int = 400) -> tuple[np.ndarray, int]:
-    x0 = np.asarray(x0, dtype=float)
-    s.start(x0[None], np.array([[_f(x0)]]), np.array([[_g(x0)]]))
-    n = 0
-    while n < budget:
-        X = s.propose()[: budget - n]
-        if len(X) == 0:
-            break
-        s.update(X, np.array([[_f(x)] for x in X]), np.array([[_g(x)] for x in X]))
-        n += len(X)
-    return s.x, n
-
-
-def test_the_coordinate_poll_alone_is_stuck_on_the_diagonal():
+def test_the_coordinate_poll_alone_is_stuck_on_the_diagonal(drive):
     """From (0.3, 0.3): x up or y down breaks g <= 0, x down or y up costs mass; every poll fails."""
-    x, n = _drive(CompassSearch(np.zeros(2), np.ones(2), step=0.25), [0.3, 0.3])
+    x, n = drive(CompassSearch(np.zeros(2), np.ones(2), step=0.25), [0.3, 0.3], _f, _g, 400)
     assert x == pytest.approx([0.3, 0.3], abs=0.0)
     assert n < 100  # it converged (step below min_step), not out of budget
 
 
-def test_the_model_step_moves_both_variables_along_the_limit():
+def test_the_model_step_moves_both_variables_along_the_limit(drive):
     """One-sided slopes at (0.3, 0.3): f +-1 in x, +-0.5 in y; g +-1 in x, -+1 in y. The LP in the
     box of radius r: x + r, y + r (f falls by 0.5 r, g stays 0). Repeated (and the pattern point),
     it walks up the diagonal to the corner (1, 1): f = -0.5, the problem's optimum."""
     s = CompassSearch(np.zeros(2), np.ones(2), step=0.25, model_radii=(1.0,))
-    x, _ = _drive(s, [0.3, 0.3])
+    x, _ = drive(s, [0.3, 0.3], _f, _g, 400)
     assert _g(x) <= 0.0
     assert x == pytest.approx([1.0, 1.0], abs=1e-9)
     assert _f(x) == pytest.approx(-0.5, abs=1e-9)
@@ -102,10 +89,10 @@ def test_the_model_points_join_the_next_batch_within_the_bounds():
         assert np.any(np.all(np.isclose(X2, p), axis=1))
 
 
-def test_without_radii_the_search_is_unchanged():
+def test_without_radii_the_search_is_unchanged(drive):
     a = CompassSearch(np.zeros(2), np.ones(2), step=0.25)
     b = CompassSearch(np.zeros(2), np.ones(2), step=0.25, model_radii=())
-    assert np.array_equal(_drive(a, [0.1, 0.7])[0], _drive(b, [0.1, 0.7])[0])
+    assert np.array_equal(drive(a, [0.1, 0.7], _f, _g, 400)[0], drive(b, [0.1, 0.7], _f, _g, 400)[0])
 
 
 @pytest.mark.parametrize("bad", [[0.0], [-1.0], ["two"], 2.0])
@@ -122,3 +109,24 @@ def test_radii_without_a_refinement_are_accepted_and_idle():
     ga = PaperGA(generations=2, refine_model_radii=[1.0])
     assert ga.refine_model_radii == (1.0,)
     assert ga.refine_evaluations == 0
+
+
+def test_without_constraints_the_model_adds_nothing_to_the_poll(drive):
+    """No G (e.g. eq. (11)'s penalty folds the constraints into F): after a failed poll every
+    one-sided slope is >= 0, and after a successful one the only slope is back to the worse point,
+    so the separable model never predicts a gain and the search is the plain compass (README)."""
+    f = lambda p: float((p[0] - 0.3) ** 2 + (p[1] - 0.6) ** 2 + p[0] * p[1])  # noqa: E731
+    a = CompassSearch(np.zeros(2), np.ones(2), step=0.25, model_radii=(0.5, 1.0, 4.0))
+    b = CompassSearch(np.zeros(2), np.ones(2), step=0.25)
+    update = a.update
+
+    def update_and_check(*args):
+        moved = update(*args)
+        assert a.model_points.shape[0] == 0
+        return moved
+
+    a.update = update_and_check
+    for s in (a, b):
+        drive(s, [0.9, 0.1], f, None, 400)
+    assert np.array_equal(a.x, b.x)
+    assert a.model_successes == 0
