@@ -158,7 +158,8 @@ class CompassSearch:
         else:
             self.step = self.base_step if self.step > self.base_step else 0.5 * self.step
             self.move = None
-        self.model_points = self._model_points(allU, allF, allG) if self.model_radii else self.model_points
+        if self.model_radii:
+            self.model_points = self._model_points(allU, allF, allG)
         return moved
 
     def _model_points(self, U: np.ndarray, F: np.ndarray, G: np.ndarray) -> np.ndarray:

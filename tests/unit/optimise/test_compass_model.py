@@ -130,3 +130,21 @@ def test_without_constraints_the_model_adds_nothing_to_the_poll(drive):
         drive(s, [0.9, 0.1], f, None, 400)
     assert np.array_equal(a.x, b.x)
     assert a.model_successes == 0
+
+
+def test_a_failed_neighbour_blocks_its_direction():
+    """A design that fails to evaluate comes back with the problem's FAILED_F / FAILED_G (large,
+    finite): its one-sided slopes are huge, so the LP keeps away from that direction and solves
+    without error; the other direction of the diagonal move is still found."""
+    from rvw_framework.optimisation.problem import FAILED_F, FAILED_G
+
+    s = CompassSearch(np.zeros(2), np.ones(2), step=0.1, model_radii=(1.0,))
+    u0 = np.array([0.3, 0.3])
+    s.start(u0[None], np.array([[_f(u0)]]), np.array([[_g(u0)]]))
+    X = s.propose()
+    F = np.array([[_f(x)] for x in X])
+    G = np.array([[_g(x)] for x in X])
+    up_y = np.flatnonzero(np.isclose(X[:, 1], 0.4))  # (0.3, 0.4) "fails"
+    F[up_y], G[up_y] = FAILED_F, FAILED_G
+    s.update(X, F, G)
+    assert s.model_points.shape == (0, 2)  # x up alone breaks g; y up is blocked: no predicted gain
