@@ -97,5 +97,7 @@ optimiser:                    # Table 2
 
 parallel: {backend: process}  # workers default to all cores
 output: runs/{name}
-# shown beside the optimum in `rvw run`'s summary and the run report
-reference_design: designs/table4_optimum.yaml
+# shown beside the optimum in `rvw run`'s summary and the run report, with this run's mass against
+# each: the best-known optimum of this study (how far the run fell short of it) and the paper's
+# Table 4 design (infeasible under the printed equations; README)
+reference_design: [designs/best_known_paper.yaml, designs/table4_optimum.yaml]

@@ -89,14 +89,17 @@ def print_run_summary(study, res) -> None:
     console.print(design_table(res.best_design, study.design_space, title=title))
     ev = study.evaluate(res.best_design)  # one evaluation: the per-panel detail the archive does not keep
     print_diagnosis(console, diagnose(ev, study.constraints, study.design_space))
-    if study.reference is not None:
-        from rvw_framework.cli.tables import comparison_table
+    if study.references:
+        from rvw_framework.cli.tables import comparison_table, reference_mass_lines
 
-        ref = study.evaluate(study.reference.design)
-        console.print(comparison_table(study.design_space, [res.best_design, ref.design],
-                                       ["this run", study.reference.label],
-                                       [diagnose(ev, study.constraints), diagnose(ref, study.constraints)],
-                                       [ev.mass_kg, ref.mass_kg]))
+        refs = [study.evaluate(r.design) for r in study.references]
+        labels = [r.label for r in study.references]
+        found = [diagnose(ev, study.constraints)] + [diagnose(r, study.constraints) for r in refs]
+        console.print(comparison_table(study.design_space, [res.best_design] + [r.design for r in refs],
+                                       ["this run"] + labels, found, [ev.mass_kg] + [r.mass_kg for r in refs]))
+        for line in reference_mass_lines(ev.mass_kg, [r.mass_kg for r in refs], labels,
+                                         [d.feasible for d in found[1:]]):
+            console.print(line, highlight=False)
     if res.out_dir is not None:
         run = diagnose_records(read_records(res.out_dir))
         colour = "green" if run.n_feasible else "red"

@@ -105,3 +105,16 @@ def comparison_table(space: DesignSpace, designs: Sequence[Mapping[str, float]],
         t.add_row(f"[bold]{name}[/bold]" + (" (peak)" if any(
             x.peak is not None for dg in diagnoses for x in dg.constraints if x.name == name) else ""), unit, *cells)
     return t
+
+
+def reference_mass_lines(mass_kg: float, reference_masses_kg: Sequence[float], labels: Sequence[str],
+                         feasible: Sequence[bool]) -> list[str]:
+    """One line per reference design: this run's mass (kg) against it, in per cent, and whether the
+    reference meets this study's constraints (a heavier result than a feasible reference says the
+    search fell short of it; an infeasible reference is no target)."""
+    lines = []
+    for m_ref, label, ok in zip(reference_masses_kg, labels, feasible):
+        diff = 100.0 * (mass_kg / m_ref - 1.0) if m_ref > 0 else float("nan")
+        state = "feasible" if ok else "[red]infeasible[/red]"
+        lines.append(f"mass {mass_kg:,.1f} kg: {diff:+.1f} % against {label} ({m_ref:,.1f} kg, {state} here)")
+    return lines

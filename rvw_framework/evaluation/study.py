@@ -166,9 +166,9 @@ class StudySpec(_Strict):
     optimiser: OptimiserSpec | None = None
     parallel: ParallelSpec = Field(default_factory=ParallelSpec)
     output: str = "runs/{name}"
-    reference_design: str | ReferenceDesign | None = Field(
-        None, description="a design file (relative to the study file) or {label, design}: shown beside the "
-                          "optimum in the run's summary and report")
+    reference_design: str | ReferenceDesign | list[str | ReferenceDesign] | None = Field(
+        None, description="a design file (relative to the study file) or {label, design}, or a list of "
+                          "these: shown beside the optimum in the run's summary and report")
     dispersions: dict[str, Any] | None = Field(
         None, description="uncertain inputs and their distributions (rvw montecarlo, reliability quantities); "
                           "see rvw_framework.uncertainty.dispersions")
@@ -228,8 +228,13 @@ class Study:
     design_space: DesignSpace = field(default_factory=lambda: DesignSpace((), {}))
     constraints: list[ConstraintSpec] = field(default_factory=list)
     objectives: dict[str, ObjectiveSpec] = field(default_factory=dict)
-    reference: ReferenceDesign | None = None
+    references: tuple[ReferenceDesign, ...] = ()
     dispersions: Any = None  # rvw_framework.uncertainty.dispersions.Dispersions
+
+    @property
+    def reference(self) -> ReferenceDesign | None:
+        """The first reference design (None without any)."""
+        return self.references[0] if self.references else None
 
     @property
     def uses_dispersions(self) -> bool:
@@ -624,22 +629,7 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
             except (InvalidDesign, KeyError) as exc:
                 problems.append((f"optimiser.warm_start[{i}]", str(exc).strip("'\"")))
 
-    reference = None
-    if isinstance(spec.reference_design, ReferenceDesign):
-        reference = spec.reference_design
-    elif spec.reference_design is not None:
-        folder = Path(source).parent if Path(source).is_file() else Path.cwd()
-        ref_path = folder / spec.reference_design
-        try:
-            reference = ReferenceDesign(label=ref_path.stem, design=load_design_file(ref_path, space))
-        except StudyError as exc:
-            problems.extend((f"reference_design: {p}", m) for p, m in exc.problems)
-        except OSError as exc:
-            problems.append(("reference_design", f"cannot read {ref_path}: {exc.strerror or exc}"))
-    if reference is not None:
-        unknown = [k for k in reference.design if k not in space.names]
-        if unknown:
-            problems.append(("reference_design.design", f"unknown design variable(s) {', '.join(unknown)}"))
+    references = _resolve_references(spec.reference_design, source, space, problems)
 
     problems.extend(memory_problems(shape, heating, thermal))  # refuse an evaluation needing gigabytes
     from rvw_framework.uncertainty.dispersions import build_dispersions, check_against_study
@@ -655,12 +645,13 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
     if problems:
         raise StudyError(problems, source)
     config = spec.model_dump(mode="json", exclude_none=True)
-    if reference is not None:  # stored resolved, so the run folder's study.yaml needs no other file
-        config["reference_design"] = reference.model_dump()
+    if references:  # stored resolved, so the run folder's study.yaml needs no other file
+        config["reference_design"] = ([r.model_dump() for r in references] if isinstance(spec.reference_design, list)
+                                      else references[0].model_dump())
     return Study(
         spec=spec,
         config=config,
-        reference=reference,
+        references=references,
         source=source,
         atmosphere=atmosphere,
         aero=aero,
@@ -678,3 +669,33 @@ def compose(config: dict[str, Any], source: str = "<study>", registry: Registry 
         dispersions=dispersions,
     )
 
+
+def _resolve_references(entries: Any, source: str, space: DesignSpace,
+                        problems: list[tuple[str, str]]) -> tuple[ReferenceDesign, ...]:
+    """The study's reference designs, each file read relative to the study file; problems named by
+    field (``reference_design``, or ``reference_design[i]`` in a list) are appended to ``problems``."""
+    if entries is None:
+        return ()
+    listed = isinstance(entries, list)
+    out = []
+    for i, entry in enumerate(entries if listed else [entries]):
+        field_name = f"reference_design[{i}]" if listed else "reference_design"
+        reference = None
+        if isinstance(entry, ReferenceDesign):
+            reference = entry
+        else:
+            folder = Path(source).parent if Path(source).is_file() else Path.cwd()
+            ref_path = folder / entry
+            try:
+                reference = ReferenceDesign(label=ref_path.stem, design=load_design_file(ref_path, space))
+            except StudyError as exc:
+                problems.extend((f"{field_name}: {p}", m) for p, m in exc.problems)
+            except OSError as exc:
+                problems.append((field_name, f"cannot read {ref_path}: {exc.strerror or exc}"))
+        if reference is None:
+            continue
+        unknown = [k for k in reference.design if k not in space.names]
+        if unknown:
+            problems.append((f"{field_name}.design", f"unknown design variable(s) {', '.join(unknown)}"))
+        out.append(reference)
+    return tuple(out)

@@ -156,11 +156,10 @@ def write_run_report(
             (f" (generation {opt_gen})" if opt_gen is not None else "")
         if isinstance(ev, Evaluation):
             evaluation_sections(rep, study, ev, key="optimum", label=label)
-            reference = getattr(study, "reference", None)
-            if reference is not None:
-                ref = evaluator(reference.design)
-                if isinstance(ref, Evaluation):
-                    comparison_section(rep, study, ev, ref, label.split(" (")[0], reference.label)
+            pairs = [(r.label, evaluator(r.design)) for r in getattr(study, "references", ())]
+            pairs = [(n, r) for n, r in pairs if isinstance(r, Evaluation)]
+            if pairs:
+                comparison_section(rep, study, ev, [r for _, r in pairs], label.split(" (")[0], [n for n, _ in pairs])
         else:
             rep.section("optimum-design", "Optimum")
             rep.note(f"The optimum could not be evaluated: {ev}")

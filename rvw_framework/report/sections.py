@@ -6,7 +6,7 @@ never silently incomplete.
 """
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -214,26 +214,28 @@ def constraints_section(rep: HtmlReport, ev: Evaluation, key: str, label: str, s
         rep.paragraph("Design bounds active: " + ", ".join(b.describe() for b in dg.active_bounds) + ".")
 
 
-def comparison_section(rep: HtmlReport, study: Any, ev: Evaluation, ref: Evaluation, label: str, ref_label: str,
-                       key: str = "reference") -> None:
-    """Two designs side by side, variable by variable, with their masses and constraint values."""
+def comparison_section(rep: HtmlReport, study: Any, ev: Evaluation, refs: Sequence[Evaluation], label: str,
+                       ref_labels: Sequence[str], key: str = "reference") -> None:
+    """A design beside one or more reference designs, variable by variable, with their masses (and
+    this design's mass against each, in per cent) and constraint values."""
     from rvw_framework.evaluation.diagnosis import diagnose
 
-    rep.section(f"{key}-comparison", f"{label} beside {ref_label}",
-                f"Both designs evaluated under this study's model; temperatures are peaks over panels.")
+    rep.section(f"{key}-comparison", f"{label} beside {', '.join(ref_labels)}",
+                f"All designs evaluated under this study's model; temperatures are peaks over panels.")
     space = study.design_space
-    rows = [[v.name, v.unit, float(ev.design.get(v.name, v.default)), float(ref.design.get(v.name, v.default))]
-            for v in space.variables]
-    rows.append(["mass", "kg", ev.mass_kg, ref.mass_kg])
-    a, b = diagnose(ev, study.constraints), diagnose(ref, study.constraints)
-    for ca in a.constraints:
-        cb = next((x for x in b.constraints if x.name == ca.name), None)
-        shown = (lambda c: "-" if c is None else (c.peak if c.peak is not None else c.value))
-        rows.append([ca.name + (" (peak)" if ca.peak is not None else ""), ca.unit,
-                     f"{shown(ca):.6g} ({'met' if ca.satisfied else 'violated'})",
-                     "-" if cb is None else f"{shown(cb):.6g} ({'met' if cb.satisfied else 'violated'})"])
-    rep.table(["", "unit", label, ref_label], rows)
-    rep.paragraph(f"{label}: {a.verdict()} {ref_label}: {b.verdict()}")
+    designs = [ev, *refs]
+    rows = [[v.name, v.unit, *[float(d.design.get(v.name, v.default)) for d in designs]] for v in space.variables]
+    rows.append(["mass", "kg", *[d.mass_kg for d in designs]])
+    rows.append([f"{label}'s mass against it", "%", "-",
+                 *[f"{100.0 * (ev.mass_kg / r.mass_kg - 1.0):+.2f}" for r in refs]])
+    found = [diagnose(d, study.constraints) for d in designs]
+    shown = (lambda c: "-" if c is None else
+             f"{(c.peak if c.peak is not None else c.value):.6g} ({'met' if c.satisfied else 'violated'})")
+    for ca in found[0].constraints:
+        cells = [shown(next((x for x in dg.constraints if x.name == ca.name), None)) for dg in found]
+        rows.append([ca.name + (" (peak)" if ca.peak is not None else ""), ca.unit, *cells])
+    rep.table(["", "unit", label, *ref_labels], rows)
+    rep.paragraph(" ".join(f"{n}: {dg.verdict()}" for n, dg in zip([label, *ref_labels], found)))
 
 
 def evaluation_sections(rep: HtmlReport, study: Any, ev: Evaluation, key: str = "design", label: str = "Design") -> None:
