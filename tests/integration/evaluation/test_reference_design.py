@@ -52,11 +52,26 @@ def test_evaluate_compare_shows_both_designs(tmp_path):
     assert r.exit_code == 0, r.output
     import json
 
-    out = json.loads(r.output)
+    out = json.loads(r.stdout)  # stdout only: a kernel-compile notice goes to stderr
     assert out["design"]["alpha_deg"] == 38.0 and out["compare"]["design"]["alpha_deg"] == 41.0
     assert out["diagnosis"]["verdict"].startswith(("Feasible", "Infeasible"))
     peak = {c["name"]: c for c in out["compare"]["diagnosis"]["constraints"]}["tps_outer_temperature"]
     assert peak["peak"] > 1760.0 and peak["count_over"] > 0  # Table 4 is too hot under the printed equations
+
+
+def test_json_on_stdout_stays_parseable_while_kernels_compile(tmp_path, monkeypatch):
+    """`rvw evaluate --json` on a machine that compiles the kernels first: the notice goes to stderr,
+    stdout is the JSON alone (this test's neighbour once failed parsing stdout and stderr together,
+    on the first run after a change of sources)."""
+    import json
+
+    import rvw_framework.cli.main as cli_main
+
+    monkeypatch.setattr(cli_main, "warm_up_kernels", lambda study: cli_main._announce_compiling())
+    r = CliRunner().invoke(app, ["evaluate", str(_study_file(tmp_path, None)), "--json"])
+    assert r.exit_code in (0, 3), r.output
+    assert "compil" in r.stderr
+    assert json.loads(r.stdout)["design"]["alpha_deg"] == 40.0
 
 
 def test_paper_study_names_the_best_known_optimum_first_then_table4():
