@@ -9,7 +9,7 @@ from rich.console import Console
 from rich.table import Table
 
 from rvw_framework.design_space import DesignSpace
-from rvw_framework.evaluation.diagnosis import ACTIVE_BOUND_FRACTION, DesignDiagnosis
+from rvw_framework.evaluation.diagnosis import ACTIVE_BOUND_FRACTION, DesignDiagnosis, percent_against
 
 
 def _g(v: Any, digits: int = 6) -> str:
@@ -114,7 +114,7 @@ def reference_mass_lines(mass_kg: float, reference_masses_kg: Sequence[float], l
     search fell short of it; an infeasible reference is no target)."""
     lines = []
     for m_ref, label, ok in zip(reference_masses_kg, labels, feasible):
-        diff = 100.0 * (mass_kg / m_ref - 1.0) if m_ref > 0 else float("nan")
+        diff = percent_against(mass_kg, m_ref)
         state = "feasible" if ok else "[red]infeasible[/red]"
         lines.append(f"mass {mass_kg:,.1f} kg: {diff:+.1f} % against {label} ({m_ref:,.1f} kg, {state} here)")
     return lines

@@ -111,6 +111,12 @@ class DesignDiagnosis:
                                   for b in self.active_bounds]}
 
 
+def percent_against(value: float, reference: float) -> float:
+    """``value`` against ``reference`` in per cent (e.g. a run's mass against a reference design's);
+    NaN where the reference is not a positive number (a toy study, a failed evaluation)."""
+    return 100.0 * (value / reference - 1.0) if reference > 0.0 else float("nan")
+
+
 def active_bounds(design: Mapping[str, float], space: DesignSpace,
                   fraction: float = ACTIVE_BOUND_FRACTION) -> list[ActiveBound]:
     """The free variables of ``design`` at a bound of ``space`` (fixed variables are not listed)."""

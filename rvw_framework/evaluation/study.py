@@ -677,6 +677,7 @@ def _resolve_references(entries: Any, source: str, space: DesignSpace,
     if entries is None:
         return ()
     listed = isinstance(entries, list)
+    folder = Path(source).parent if Path(source).is_file() else Path.cwd()
     out = []
     for i, entry in enumerate(entries if listed else [entries]):
         field_name = f"reference_design[{i}]" if listed else "reference_design"
@@ -684,7 +685,6 @@ def _resolve_references(entries: Any, source: str, space: DesignSpace,
         if isinstance(entry, ReferenceDesign):
             reference = entry
         else:
-            folder = Path(source).parent if Path(source).is_file() else Path.cwd()
             ref_path = folder / entry
             try:
                 reference = ReferenceDesign(label=ref_path.stem, design=load_design_file(ref_path, space))

@@ -218,7 +218,7 @@ def comparison_section(rep: HtmlReport, study: Any, ev: Evaluation, refs: Sequen
                        ref_labels: Sequence[str], key: str = "reference") -> None:
     """A design beside one or more reference designs, variable by variable, with their masses (and
     this design's mass against each, in per cent) and constraint values."""
-    from rvw_framework.evaluation.diagnosis import diagnose
+    from rvw_framework.evaluation.diagnosis import diagnose, percent_against
 
     rep.section(f"{key}-comparison", f"{label} beside {', '.join(ref_labels)}",
                 f"All designs evaluated under this study's model; temperatures are peaks over panels.")
@@ -227,7 +227,7 @@ def comparison_section(rep: HtmlReport, study: Any, ev: Evaluation, refs: Sequen
     rows = [[v.name, v.unit, *[float(d.design.get(v.name, v.default)) for d in designs]] for v in space.variables]
     rows.append(["mass", "kg", *[d.mass_kg for d in designs]])
     rows.append([f"{label}'s mass against it", "%", "-",
-                 *[f"{100.0 * (ev.mass_kg / r.mass_kg - 1.0):+.2f}" for r in refs]])
+                 *[f"{percent_against(ev.mass_kg, r.mass_kg):+.2f}" for r in refs]])
     found = [diagnose(d, study.constraints) for d in designs]
     shown = (lambda c: "-" if c is None else
              f"{(c.peak if c.peak is not None else c.value):.6g} ({'met' if c.satisfied else 'violated'})")

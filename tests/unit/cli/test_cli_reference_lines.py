@@ -12,3 +12,16 @@ def test_per_cent_against_each_reference_with_its_state():
 
 def test_a_lighter_run_reads_negative():
     assert reference_mass_lines(3380.0, [3389.75], ["best"], [True])[0].startswith("mass 3,380.0 kg: -0.3 % against best")
+
+
+def test_mass_against_a_reference_that_is_not_a_positive_mass_is_nan_not_an_error():
+    """A reference design without a usable mass (zero, negative or NaN: a toy study, a failed
+    evaluation) must not stop the summary or the report with a ZeroDivisionError."""
+    import math
+
+    from rvw_framework.evaluation.diagnosis import percent_against
+
+    assert percent_against(3570.5, 3389.75) == 100.0 * (3570.5 / 3389.75 - 1.0)
+    for bad in (0.0, -1.0, float("nan")):
+        assert math.isnan(percent_against(3570.5, bad))
+    assert "nan %" in reference_mass_lines(3570.5, [0.0], ["toy"], [True])[0]
